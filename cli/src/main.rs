@@ -1,0 +1,206 @@
+//! `refshade`: evaluate and list the shading catalogue.
+//!
+//! Bad input exits with status 2 and a one-line message on standard error; nothing panics.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use refshade::catalogue::{self, Entry, InputError, Precision};
+
+#[derive(Parser)]
+#[command(
+    name = "refshade",
+    version,
+    about = "Physically based shading math, evaluated and checked"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Evaluate one catalogue function: `refshade eval NAME ARG... [--f64] [--OPTION VALUE]`.
+    ///
+    /// A vec3 argument is written x,y,z. Results print with 9 significant digits (f32) or 17
+    /// (`--f64`, the reference), enough to round-trip. `dfg` also takes `--model
+    /// schlick-ggx|height-correlated` and `--samples N`.
+    Eval {
+        /// The function's name, then its arguments and options.
+        #[arg(num_args = 0.., allow_hyphen_values = true, trailing_var_arg = true, value_name = "NAME ARG")]
+        words: Vec<String>,
+    },
+    /// List every catalogue function with its arguments, formula and source.
+    List {
+        /// Print the catalogue as README.md's Markdown table instead.
+        #[arg(long)]
+        markdown: bool,
+    },
+}
+
+/// A failure that ends the command: exit status 2 and this one-line message.
+struct Usage(String);
+
+impl From<InputError> for Usage {
+    fn from(e: InputError) -> Self {
+        Usage(e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help and --version.
+            print!("{e}");
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            let rendered = e.to_string();
+            let line = rendered
+                .lines()
+                .next()
+                .unwrap_or("invalid arguments")
+                .trim_start_matches("error: ");
+            eprintln!("refshade: {line} (see `refshade --help`)");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Eval { words } => eval(&words),
+        Command::List { markdown } => {
+            print!(
+                "{}",
+                if markdown {
+                    catalogue::markdown_table()
+                } else {
+                    catalogue::listing()
+                }
+            );
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Usage(message)) => {
+            eprintln!("refshade: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The words after `eval`: NAME, positional arguments, `--f64` and the entry's options, in
+/// any order (options take the next word, or `--option=value`).
+fn eval(words: &[String]) -> Result<(), Usage> {
+    let mut reference = false;
+    let mut name = None;
+    let mut positional = Vec::new();
+    let mut options = Vec::new();
+    let mut words = words.iter();
+    while let Some(word) = words.next() {
+        if word == "--f64" {
+            reference = true;
+        } else if let Some(option) = word.strip_prefix("--") {
+            let (key, value) = match option.split_once('=') {
+                Some((k, v)) => (k, v),
+                None => {
+                    let value = words
+                        .next()
+                        .ok_or_else(|| Usage(format!("option --{option} needs a value")))?;
+                    (option, value.as_str())
+                }
+            };
+            options.push((key, value));
+        } else if name.is_none() {
+            name = Some(word.as_str());
+        } else {
+            positional.push(word.as_str());
+        }
+    }
+    let name =
+        name.ok_or_else(|| Usage("eval needs a function name (see `refshade list`)".into()))?;
+    let entry = catalogue::find(name)?;
+    let line = if reference {
+        format_results::<f64>(entry, &positional, &options, 17)?
+    } else {
+        format_results::<f32>(entry, &positional, &options, 9)?
+    };
+    println!("{line}");
+    Ok(())
+}
+
+fn format_results<T: Precision>(
+    entry: &Entry,
+    positional: &[&str],
+    options: &[(&str, &str)],
+    digits: usize,
+) -> Result<String, Usage> {
+    let inputs = entry.parse::<T>(positional, options)?;
+    let out = entry.eval(&inputs)?;
+    Ok(out
+        .iter()
+        .map(|v| significant(v.to_f64(), digits))
+        .collect::<Vec<_>>()
+        .join(" "))
+}
+
+/// `x` with `digits` significant digits, in plain notation for moderate exponents and in
+/// scientific notation otherwise; either parses back to the same value.
+fn significant(x: f64, digits: usize) -> String {
+    if !x.is_finite() {
+        return if x.is_nan() {
+            "NaN".into()
+        } else if x > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        };
+    }
+    if x == 0.0 {
+        return if x.is_sign_negative() {
+            "-0".into()
+        } else {
+            "0".into()
+        };
+    }
+    let sci = format!("{:.*e}", digits - 1, x);
+    let exponent: i32 = sci
+        .rsplit('e')
+        .next()
+        .and_then(|e| e.parse().ok())
+        .unwrap_or(0);
+    if (-5..digits as i32).contains(&exponent) {
+        format!("{:.*}", (digits as i32 - 1 - exponent) as usize, x)
+    } else {
+        sci
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::significant;
+
+    #[test]
+    fn significant_digits_round_trip() {
+        assert_eq!(
+            significant(std::f64::consts::FRAC_1_PI as f32 as f64, 9),
+            "0.318309873"
+        );
+        assert_eq!(significant(1.0 / 3.0, 17), "0.33333333333333331");
+        assert_eq!(significant(3.2e15, 9), "3.20000000e15");
+        assert_eq!(significant(1.5e-7, 9), "1.50000000e-7");
+        for x in [0.1f32, 1.0 / 3.0, 7.7e4, 3.18e15, 1.2e-10, 0.999_999_94] {
+            assert_eq!(significant(x as f64, 9).parse::<f32>().unwrap(), x);
+        }
+        for x in [
+            0.1f64,
+            1.0 / 3.0,
+            7.7e4,
+            3.18e15,
+            1.2e-10,
+            1.0 - f64::EPSILON,
+        ] {
+            assert_eq!(significant(x, 17).parse::<f64>().unwrap(), x);
+        }
+    }
+}

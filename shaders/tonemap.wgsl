@@ -1,0 +1,97 @@
+// refshade tonemap.wgsl: tone mapping operators. Twin of src/tonemap.rs.
+// Input is linear radiance, clamped to [0, REFSHADE_HDR_CAP] (negative and NaN to 0);
+// every operator returns values in [0, 1].
+
+// The largest input the operators distinguish: its square is still a finite f32.
+const REFSHADE_HDR_CAP: f32 = 1e18;
+
+fn refshade_hdr_input(x: f32) -> f32 {
+    return clamp(x, 0.0, REFSHADE_HDR_CAP);
+}
+
+// Hable's filmic curve [Hable 2010], A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30:
+// (x (A x + C B) + D E) / (x (A x + B) + D F) - E/F, over one common denominator,
+// x (A (F - E) x + B (C F - E)) / (F (x (A x + B) + D F)), with no cancellation near 0.
+fn hable(x: f32) -> f32 {
+    let y = refshade_hdr_input(x);
+    let num = y * ((0.15 * (0.30 - 0.02)) * y + 0.50 * (0.10 * 0.30 - 0.02));
+    let den = 0.30 * (y * (0.15 * y + 0.50) + 0.20 * 0.30);
+    return num / den;
+}
+
+// Uncharted 2 [Hable 2010]: hable(2 x) / hable(11.2), at most 1 (exposure bias 2, white point 11.2)
+fn uncharted2(x: f32) -> f32 {
+    let mapped = hable(2.0 * refshade_hdr_input(x));
+    return min(mapped / hable(11.2), 1.0);
+}
+
+// ACES filmic fit [Narkowicz 2015]: clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)
+fn aces_narkowicz(x: f32) -> f32 {
+    let y = refshade_hdr_input(x);
+    let num = y * (2.51 * y + 0.03);
+    let den = y * (2.43 * y + 0.59) + 0.14;
+    return saturate(num / den);
+}
+
+// Hill's rational fit of the ACES RRT and sRGB ODT, per channel.
+fn refshade_rrt_and_odt_fit(v: vec3<f32>) -> vec3<f32> {
+    let a = v * (v + 0.0245786) - 0.000090537;
+    let b = v * (0.983729 * v + 0.4329510) + 0.238081;
+    return a / b;
+}
+
+// Fitted ACES RRT + ODT [Hill 2016, BakingLab]: saturate(M_out fit(M_in rgb)), no exposure boost.
+fn aces_hill(rgb: vec3<f32>) -> vec3<f32> {
+    let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
+    // sRGB -> XYZ -> D65-to-D60 -> AP1 -> RRT saturation, applied by rows.
+    let v = vec3<f32>(
+        dot(vec3<f32>(0.59719, 0.35458, 0.04823), c),
+        dot(vec3<f32>(0.07600, 0.90834, 0.01566), c),
+        dot(vec3<f32>(0.02840, 0.13383, 0.83777), c),
+    );
+    let w = refshade_rrt_and_odt_fit(v);
+    // ODT saturation -> XYZ -> D60-to-D65 -> sRGB, applied by rows.
+    let out = vec3<f32>(
+        dot(vec3<f32>(1.60475, -0.53108, -0.07367), w),
+        dot(vec3<f32>(-0.10208, 1.10813, -0.00605), w),
+        dot(vec3<f32>(-0.00327, -0.07276, 1.07602), w),
+    );
+    return saturate(out);
+}
+
+// Reinhard [Reinhard et al. 2002]: x / (1 + x)
+fn reinhard(x: f32) -> f32 {
+    let y = refshade_hdr_input(x);
+    return y / (1.0 + y);
+}
+
+// Extended Reinhard [Reinhard et al. 2002, eq. 4]: min(x (1 + x / w^2) / (1 + x), 1)
+fn reinhard_extended(x: f32, white: f32) -> f32 {
+    let w = clamp(white, 1.0 / REFSHADE_HDR_CAP, REFSHADE_HDR_CAP);
+    let y = clamp(x, 0.0, w);
+    return min(y * (1.0 + y / (w * w)) / (1.0 + y), 1.0);
+}
+
+// Khronos PBR Neutral parameters: F90 = 0.04, Ks = 0.8 - F90, Kd = 0.15.
+const REFSHADE_PBR_NEUTRAL_F90: f32 = 0.04;
+const REFSHADE_PBR_NEUTRAL_START: f32 = 0.8 - 0.04;
+const REFSHADE_PBR_NEUTRAL_DESATURATION: f32 = 0.15;
+
+// Khronos PBR Neutral [Khronos 2024], as its specification writes it.
+fn khr_pbr_neutral(rgb: vec3<f32>) -> vec3<f32> {
+    let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
+    let x = min(c.x, min(c.y, c.z));
+    let f90 = REFSHADE_PBR_NEUTRAL_F90;
+    // The offset f: x - x^2 / (4 F90) in the toe, F90 above it.
+    let offset = select(f90, x - x * x / (4.0 * f90), x <= 2.0 * f90);
+    let shifted = c - vec3<f32>(offset);
+    let peak = max(shifted.x, max(shifted.y, shifted.z));
+    let ks = REFSHADE_PBR_NEUTRAL_START;
+    if peak <= ks {
+        return shifted;
+    }
+    // Compressed peak p_n = 1 - (1 - Ks)^2 / (p + 1 - 2 Ks), then a blend towards white.
+    let new_peak = 1.0 - ((1.0 - ks) * (1.0 - ks)) / (peak + (1.0 - 2.0 * ks));
+    let g = 1.0 / (REFSHADE_PBR_NEUTRAL_DESATURATION * (peak - new_peak) + 1.0);
+    return shifted * (new_peak / peak * g) + vec3<f32>(new_peak * (1.0 - g));
+}

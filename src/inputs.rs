@@ -1,0 +1,294 @@
+//! Inputs for measuring a catalogue function: a dense grid over its domain, the edge cases
+//! inside it, seeded random points, and the hostile table of out-of-domain values.
+//!
+//! Every real is exactly representable in `f32`, so that the `f32` evaluation and the `f64`
+//! reference see the same number and the measured error is the function's alone.
+
+use crate::catalogue::{Domain, Entry, Shape};
+
+/// A batch of calls of one function, flattened row by row.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Batch {
+    /// `len × entry.real_slots()` reals.
+    pub reals: Vec<f64>,
+    /// `len × entry.uint_slots()` integers.
+    pub uints: Vec<u32>,
+    /// Reals per row.
+    pub real_slots: usize,
+    /// Integers per row.
+    pub uint_slots: usize,
+}
+
+impl Batch {
+    /// An empty batch for `entry`.
+    pub fn new(entry: &Entry) -> Batch {
+        Batch {
+            reals: Vec::new(),
+            uints: Vec::new(),
+            real_slots: entry.real_slots(),
+            uint_slots: entry.uint_slots(),
+        }
+    }
+
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        if self.real_slots > 0 {
+            self.reals.len() / self.real_slots
+        } else {
+            self.uints.len() / self.uint_slots.max(1)
+        }
+    }
+
+    /// True when the batch has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Row `i`: its reals and its integers.
+    pub fn row(&self, i: usize) -> (&[f64], &[u32]) {
+        (
+            &self.reals[i * self.real_slots..(i + 1) * self.real_slots],
+            &self.uints[i * self.uint_slots..(i + 1) * self.uint_slots],
+        )
+    }
+
+    /// Appends one row of slot values (`f64`s, integers among them as whole numbers);
+    /// reals are rounded to `f32`, integers saturate to the `u32` range.
+    fn push_slots(&mut self, entry: &Entry, slots: &[f64]) {
+        let mut slot = slots.iter();
+        for arg in entry.args {
+            for _ in 0..arg.shape.len() {
+                let v = *slot.next().expect("one value per slot");
+                if arg.shape == Shape::Uint {
+                    self.uints.push(if v.is_nan() {
+                        0
+                    } else {
+                        v.clamp(0.0, u32::MAX as f64) as u32
+                    });
+                } else {
+                    self.reals.push(v as f32 as f64);
+                }
+            }
+        }
+    }
+
+    /// Appends all rows of `other` (a batch of the same entry).
+    pub fn extend(&mut self, other: &Batch) {
+        self.reals.extend_from_slice(&other.reals);
+        self.uints.extend_from_slice(&other.uints);
+    }
+}
+
+/// SplitMix64 [Steele et al. 2014]: a small, seedable generator whose stream is fixed
+/// across platforms and versions, so that a printed seed reproduces a run.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// The generator for `seed`.
+    pub fn new(seed: u64) -> SplitMix64 {
+        SplitMix64(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform value in `[0, 1)` with 53 random bits.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A uniform index in `[0, n)`; requires n > 0.
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.next_u64() >> 32) * n as u64 >> 32) as usize
+    }
+}
+
+/// The slots of `entry`, each with its domain, and the argument's default for options.
+fn slot_domains(entry: &Entry) -> Vec<(Domain, Option<u32>)> {
+    entry
+        .args
+        .iter()
+        .flat_map(|a| std::iter::repeat_n((a.domain, a.default), a.shape.len()))
+        .collect()
+}
+
+/// The values a grid takes along one slot, `k` of them where the domain is continuous.
+fn grid_axis(domain: Domain, default: Option<u32>, k: usize) -> Vec<f64> {
+    let (lo, hi) = domain.range();
+    match (domain, default) {
+        (Domain::Choice(names), _) => (0..names.len()).map(|i| i as f64).collect(),
+        (Domain::SampleCount, Some(d)) => vec![d as f64],
+        (Domain::Radiance, _) => {
+            // 0, then log-spaced from 1e-4 to the top of the range.
+            let mut v = vec![0.0];
+            v.extend(
+                (0..k - 1).map(|i| 1e-4 * (hi / 1e-4f64).powf(i as f64 / (k - 2).max(1) as f64)),
+            );
+            v
+        }
+        (Domain::SampleIndex | Domain::SampleCount, _) => (0..k)
+            .map(|i| (lo + (hi - lo) * i as f64 / (k - 1) as f64).round())
+            .collect(),
+        _ => (0..k)
+            .map(|i| lo + (hi - lo) * i as f64 / (k - 1) as f64)
+            .collect(),
+    }
+}
+
+/// Every combination of one value per slot, in row-major order.
+fn cartesian(axes: &[Vec<f64>], mut emit: impl FnMut(&[f64])) {
+    let mut index = vec![0usize; axes.len()];
+    let mut row: Vec<f64> = axes.iter().map(|a| a[0]).collect();
+    loop {
+        emit(&row);
+        let mut d = axes.len();
+        loop {
+            if d == 0 {
+                return;
+            }
+            d -= 1;
+            index[d] += 1;
+            if index[d] < axes[d].len() {
+                row[d] = axes[d][index[d]];
+                break;
+            }
+            index[d] = 0;
+            row[d] = axes[d][0];
+        }
+    }
+}
+
+/// A dense grid over the domain of every slot, of about `budget` points: the continuous
+/// slots share the budget evenly (at least 2 values each), choices take every value, and a
+/// sample count with a default keeps it.
+pub fn grid(entry: &Entry, budget: usize) -> Batch {
+    let slots = slot_domains(entry);
+    let fixed = |d: Domain, default: Option<u32>| {
+        matches!(d, Domain::Choice(_)) || (d == Domain::SampleCount && default.is_some())
+    };
+    let fixed_points: usize = slots
+        .iter()
+        .filter(|(d, o)| fixed(*d, *o))
+        .map(|(d, o)| grid_axis(*d, *o, 2).len())
+        .product();
+    let free = slots.iter().filter(|(d, o)| !fixed(*d, *o)).count() as i32;
+    let k = if free == 0 {
+        1
+    } else {
+        ((budget / fixed_points.max(1)) as f64)
+            .powf(1.0 / free as f64)
+            .floor()
+            .max(2.0) as usize
+    };
+    let axes: Vec<Vec<f64>> = slots.iter().map(|(d, o)| grid_axis(*d, *o, k)).collect();
+    let mut batch = Batch::new(entry);
+    cartesian(&axes, |row| batch.push_slots(entry, row));
+    batch
+}
+
+/// Every combination of the arguments' in-domain edge cases (SPEC.md's table, within the
+/// domain); a vector argument takes each edge value in all its components.
+pub fn edges(entry: &Entry) -> Batch {
+    let per_arg: Vec<Vec<f64>> = entry
+        .args
+        .iter()
+        .map(|a| match (a.domain, a.default) {
+            (Domain::SampleCount, Some(d)) => vec![d as f64],
+            (d, _) => d.edges().to_vec(),
+        })
+        .collect();
+    let mut batch = Batch::new(entry);
+    cartesian(&per_arg, |values| {
+        let slots: Vec<f64> = entry
+            .args
+            .iter()
+            .zip(values)
+            .flat_map(|(a, v)| std::iter::repeat_n(*v, a.shape.len()))
+            .collect();
+        batch.push_slots(entry, &slots);
+    });
+    batch
+}
+
+fn random_in(domain: Domain, default: Option<u32>, rng: &mut SplitMix64) -> f64 {
+    let (lo, hi) = domain.range();
+    match (domain, default) {
+        (Domain::Choice(names), _) => rng.below(names.len()) as f64,
+        (Domain::SampleCount, Some(d)) => d as f64,
+        (Domain::SampleIndex, _) => rng.below(1 << 24) as f64,
+        (Domain::SampleCount, None) => (1 + rng.below(1 << 24)) as f64,
+        // Half uniform, half log-uniform down to 1e-6, so that both the toe and the
+        // shoulder are covered.
+        (Domain::Radiance, _) if rng.below(2) == 0 => 1e-6 * (hi / 1e-6f64).powf(rng.next_f64()),
+        _ => lo + (hi - lo) * rng.next_f64(),
+    }
+}
+
+/// `count` seeded random points inside the domain of every slot.
+pub fn random(entry: &Entry, seed: u64, count: usize) -> Batch {
+    let slots = slot_domains(entry);
+    let mut rng = SplitMix64::new(seed);
+    let mut batch = Batch::new(entry);
+    let mut row = vec![0.0; slots.len()];
+    for _ in 0..count {
+        for (value, (d, o)) in row.iter_mut().zip(&slots) {
+            *value = random_in(*d, *o, &mut rng);
+        }
+        batch.push_slots(entry, &row);
+    }
+    batch
+}
+
+/// The hostile table: each slot in turn takes every hostile value of its domain while the
+/// others sit at in-domain edges, then `count` seeded rows drawn from the hostile values of
+/// every slot at once. Sample counts stay at most 4096 so that a row stays cheap.
+pub fn hostile(entry: &Entry, seed: u64, count: usize) -> Batch {
+    let slots = slot_domains(entry);
+    let pool = |d: Domain| -> Vec<f64> {
+        let mut v: Vec<f64> = d.hostile().iter().chain(d.edges()).copied().collect();
+        if d == Domain::SampleCount {
+            v.retain(|x| *x <= 4096.0);
+        }
+        v
+    };
+    let mut batch = Batch::new(entry);
+    let bases: Vec<Vec<f64>> = (0..3)
+        .map(|b| {
+            slots
+                .iter()
+                .map(|(d, _)| {
+                    let e = d.edges();
+                    e[(b * (e.len() - 1)) / 2]
+                })
+                .collect()
+        })
+        .collect();
+    for base in &bases {
+        for (s, (d, _)) in slots.iter().enumerate() {
+            for v in pool(*d) {
+                let mut row = base.clone();
+                row[s] = v;
+                batch.push_slots(entry, &row);
+            }
+        }
+    }
+    let mut rng = SplitMix64::new(seed);
+    for _ in 0..count {
+        let row: Vec<f64> = slots
+            .iter()
+            .map(|(d, _)| {
+                let p = pool(*d);
+                p[rng.below(p.len())]
+            })
+            .collect();
+        batch.push_slots(entry, &row);
+    }
+    batch
+}

@@ -1,0 +1,14 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod brdf;
+pub mod catalogue;
+pub mod color;
+pub mod ibl;
+pub mod inputs;
+pub mod measure;
+pub mod real;
+pub mod tonemap;
+pub mod wgsl;
+
+pub use real::{Alpha, Real, Roughness, Vector2, Vector3};

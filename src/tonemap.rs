@@ -1,0 +1,150 @@
+//! Tone mapping operators: linear HDR radiance to display-referred `[0, 1]`.
+//!
+//! Twin: `shaders/tonemap.wgsl`. Every operator takes non-negative linear input; negative
+//! input is clamped to 0 (NaN too), and input above [`HDR_CAP`] is clamped to it, which keeps
+//! every square finite in `f32` and changes no result by more than `f64` rounding (each
+//! operator is at its limit long before). Every operator returns values in `[0, 1]`.
+
+use crate::real::{Real, Vector3};
+
+/// The largest input the operators distinguish: 1e18² is still a finite `f32`.
+pub const HDR_CAP: f64 = 1e18;
+
+/// Hable's filmic curve constants: shoulder strength, linear strength, linear angle,
+/// toe strength, toe numerator, toe denominator [Hable 2010].
+const HABLE_A: f64 = 0.15;
+const HABLE_B: f64 = 0.50;
+const HABLE_C: f64 = 0.10;
+const HABLE_D: f64 = 0.20;
+const HABLE_E: f64 = 0.02;
+const HABLE_F: f64 = 0.30;
+
+/// Uncharted 2's exposure bias and linear white point [Hable 2010].
+pub const UNCHARTED2_EXPOSURE_BIAS: f64 = 2.0;
+/// Uncharted 2's linear white point W: `uncharted2(W / 2) = 1`.
+pub const UNCHARTED2_WHITE: f64 = 11.2;
+
+#[inline]
+fn hdr_input<T: Real>(x: T) -> T {
+    x.clamp_to(T::ZERO, T::lit(HDR_CAP))
+}
+
+/// Hable's filmic curve (x (A x + C B) + D E) / (x (A x + B) + D F) − E/F [Hable 2010].
+///
+/// Evaluated over one common denominator, x (A (F − E) x + B (C F − E)) / (F (x (A x + B) + D F)),
+/// which is the same rational function without the cancellation of the − E/F near x = 0.
+/// Values lie in `[0, 0.934)`.
+#[inline]
+pub fn hable<T: Real>(x: T) -> T {
+    let x = hdr_input(x);
+    let (a, b, c, d, e, f) = (HABLE_A, HABLE_B, HABLE_C, HABLE_D, HABLE_E, HABLE_F);
+    let num = x * (T::lit(a * (f - e)) * x + T::lit(b * (c * f - e)));
+    let den = T::lit(f) * (x * (T::lit(a) * x + T::lit(b)) + T::lit(d * f));
+    num / den
+}
+
+/// Uncharted 2 tone mapping, hable(2 x) / hable(11.2) [Hable 2010].
+///
+/// Clamped above at 1: past the white point x = 5.6 the curve would exceed it.
+#[inline]
+pub fn uncharted2<T: Real>(x: T) -> T {
+    let mapped = hable(T::lit(UNCHARTED2_EXPOSURE_BIAS) * hdr_input(x));
+    (mapped / hable(T::lit(UNCHARTED2_WHITE))).min(T::ONE)
+}
+
+/// Narkowicz's fit of the ACES filmic curve, clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)
+/// [Narkowicz 2015]. Uses no exposure pre-scale.
+#[inline]
+pub fn aces_narkowicz<T: Real>(x: T) -> T {
+    let x = hdr_input(x);
+    let num = x * (T::lit(2.51) * x + T::lit(0.03));
+    let den = x * (T::lit(2.43) * x + T::lit(0.59)) + T::lit(0.14);
+    (num / den).saturate()
+}
+
+/// Hill's rational fit of the ACES RRT and sRGB ODT.
+#[inline]
+fn rrt_and_odt_fit<T: Real>(v: T) -> T {
+    let a = v * (v + T::lit(0.0245786)) - T::lit(0.000090537);
+    let b = v * (T::lit(0.983729) * v + T::lit(0.4329510)) + T::lit(0.238081);
+    a / b
+}
+
+/// Rows of a 3×3 matrix applied as `(row0 · c, row1 · c, row2 · c)`.
+#[inline]
+fn mat3_rows<T: Real>(rows: [[f64; 3]; 3], c: T::Vec3) -> T::Vec3 {
+    let row = |r: [f64; 3]| T::Vec3::new(T::lit(r[0]), T::lit(r[1]), T::lit(r[2])).dot(c);
+    T::Vec3::new(row(rows[0]), row(rows[1]), row(rows[2]))
+}
+
+/// sRGB → XYZ → D65-to-D60 → AP1 → RRT saturation [Hill, BakingLab ACES.hlsl].
+const ACES_INPUT_ROWS: [[f64; 3]; 3] = [
+    [0.59719, 0.35458, 0.04823],
+    [0.07600, 0.90834, 0.01566],
+    [0.02840, 0.13383, 0.83777],
+];
+
+/// ODT saturation → XYZ → D60-to-D65 → sRGB [Hill, BakingLab ACES.hlsl].
+const ACES_OUTPUT_ROWS: [[f64; 3]; 3] = [
+    [1.60475, -0.53108, -0.07367],
+    [-0.10208, 1.10813, -0.00605],
+    [-0.00327, -0.07276, 1.07602],
+];
+
+/// Stephen Hill's fitted ACES RRT + ODT with its input and output matrices, no exposure
+/// boost, saturated to `[0, 1]` [Hill 2016, BakingLab].
+#[inline]
+pub fn aces_hill<T: Real>(rgb: T::Vec3) -> T::Vec3 {
+    let v = mat3_rows::<T>(ACES_INPUT_ROWS, rgb.map(hdr_input));
+    mat3_rows::<T>(ACES_OUTPUT_ROWS, v.map(rrt_and_odt_fit)).saturate()
+}
+
+/// Reinhard's global operator x / (1 + x) [Reinhard et al. 2002].
+#[inline]
+pub fn reinhard<T: Real>(x: T) -> T {
+    let x = hdr_input(x);
+    x / (T::ONE + x)
+}
+
+/// Extended Reinhard x (1 + x / w²) / (1 + x), which maps the white point w to 1
+/// [Reinhard et al. 2002, eq. 4].
+///
+/// w is clamped to `[1/HDR_CAP, HDR_CAP]`, and x to `[0, w]`: beyond w the curve exceeds 1,
+/// where the operator returns 1.
+#[inline]
+pub fn reinhard_extended<T: Real>(x: T, white: T) -> T {
+    let w = white.clamp_to(T::lit(1.0 / HDR_CAP), T::lit(HDR_CAP));
+    let x = x.clamp_to(T::ZERO, w);
+    (x * (T::ONE + x / (w * w)) / (T::ONE + x)).min(T::ONE)
+}
+
+/// Khronos PBR Neutral's parameters: F90 of IoR 1.5, start of compression Ks = 0.8 − F90,
+/// desaturation speed Kd [Khronos PBR Neutral specification].
+const PBR_NEUTRAL_F90: f64 = 0.04;
+const PBR_NEUTRAL_START: f64 = 0.8 - PBR_NEUTRAL_F90;
+const PBR_NEUTRAL_DESATURATION: f64 = 0.15;
+
+/// The Khronos PBR Neutral tone mapper, as its specification writes it: an offset f from
+/// the smallest channel, then above peak Ks the compressed peak p_n and a blend towards
+/// white by g = 1 / (Kd (p − p_n) + 1) [Khronos 2024].
+#[inline]
+pub fn khr_pbr_neutral<T: Real>(rgb: T::Vec3) -> T::Vec3 {
+    let c = rgb.map(hdr_input);
+    let x = c.x().min(c.y()).min(c.z());
+    let f90 = T::lit(PBR_NEUTRAL_F90);
+    let offset = if x <= T::lit(2.0) * f90 {
+        x - x * x / (T::lit(4.0) * f90)
+    } else {
+        f90
+    };
+    let c = c - T::Vec3::splat(offset);
+    let peak = c.x().max(c.y()).max(c.z());
+    let ks = T::lit(PBR_NEUTRAL_START);
+    if peak <= ks {
+        return c;
+    }
+    let d2 = T::lit((1.0 - PBR_NEUTRAL_START) * (1.0 - PBR_NEUTRAL_START));
+    let new_peak = T::ONE - d2 / (peak + T::lit(1.0 - 2.0 * PBR_NEUTRAL_START));
+    let g = T::ONE / (T::lit(PBR_NEUTRAL_DESATURATION) * (peak - new_peak) + T::ONE);
+    c * (new_peak / peak * g) + T::Vec3::splat(new_peak * (T::ONE - g))
+}

@@ -1,0 +1,85 @@
+//! The WGSL twins, as source text that another renderer can paste or prepend.
+//!
+//! The shaders are plain WGSL without a preprocessor. WGSL has no imports, so a module that
+//! calls into another is composed after it: [`compose`] returns the requested modules and
+//! everything they depend on, each once, in dependency order. Every public function of a
+//! module has the name and argument order of its Rust twin (SPEC.md); private helpers and
+//! constants carry a `refshade_` / `REFSHADE_` prefix so that they do not collide with the
+//! host renderer's own names.
+
+/// One shader module, `shaders/<name>.wgsl`, twin of `src/<name>.rs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Module {
+    /// `color.wgsl`: gamma and sRGB transfer functions.
+    Color,
+    /// `tonemap.wgsl`: tone mapping operators.
+    Tonemap,
+    /// `brdf.wgsl`: microfacet and diffuse BRDF terms.
+    Brdf,
+    /// `ibl.wgsl`: Hammersley, GGX sampling and the DFG term. Needs `brdf`.
+    Ibl,
+}
+
+impl Module {
+    /// Every module, in an order where each follows its dependencies.
+    pub const ALL: [Module; 4] = [Module::Color, Module::Tonemap, Module::Brdf, Module::Ibl];
+
+    /// The module's name, as in `shaders/<name>.wgsl`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Module::Color => "color",
+            Module::Tonemap => "tonemap",
+            Module::Brdf => "brdf",
+            Module::Ibl => "ibl",
+        }
+    }
+
+    /// The module's WGSL source, alone (see [`Module::dependencies`]).
+    pub fn source(self) -> &'static str {
+        match self {
+            Module::Color => include_str!("../shaders/color.wgsl"),
+            Module::Tonemap => include_str!("../shaders/tonemap.wgsl"),
+            Module::Brdf => include_str!("../shaders/brdf.wgsl"),
+            Module::Ibl => include_str!("../shaders/ibl.wgsl"),
+        }
+    }
+
+    /// The modules whose functions this one calls, directly.
+    pub fn dependencies(self) -> &'static [Module] {
+        match self {
+            Module::Color | Module::Tonemap | Module::Brdf => &[],
+            Module::Ibl => &[Module::Brdf],
+        }
+    }
+
+    /// The module by its name, if there is one.
+    pub fn from_name(name: &str) -> Option<Module> {
+        Module::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
+/// The source of `modules` and of all they depend on, each once, in dependency order,
+/// ready to prepend to a shader that calls them.
+pub fn compose(modules: &[Module]) -> String {
+    let mut wanted = [false; Module::ALL.len()];
+    let mut stack: Vec<Module> = modules.to_vec();
+    while let Some(m) = stack.pop() {
+        let slot = &mut wanted[m as usize];
+        if !*slot {
+            *slot = true;
+            stack.extend_from_slice(m.dependencies());
+        }
+    }
+    let mut out = String::new();
+    for m in Module::ALL.into_iter().filter(|m| wanted[*m as usize]) {
+        out.push_str(&format!("// ---- refshade {}.wgsl ----\n", m.name()));
+        out.push_str(m.source());
+        out.push('\n');
+    }
+    out
+}
+
+/// Every module, composed: the whole WGSL library.
+pub fn all() -> String {
+    compose(&Module::ALL)
+}
