@@ -86,6 +86,13 @@ fn v_smith_ggx_correlated(n_dot_v: f32, n_dot_l: f32, alpha: f32) -> f32 {
     return 0.5 / (ggx_v + ggx_l);
 }
 
+// f0 (1 - Fc) + f90 Fc, Fc = (1 - c)^5: Schlick's interpolation as two non-negative terms,
+// equal to f0 + (f90 - f0) Fc without its cancellation when f90 < f0 or c is grazing.
+fn refshade_schlick_mix(f0: vec3<f32>, f90: vec3<f32>, c: f32) -> vec3<f32> {
+    let cc = saturate(c);
+    return f0 * refshade_one_minus_pow5_complement(cc) + f90 * refshade_pow5(1.0 - cc);
+}
+
 // Schlick Fresnel [Schlick 1994]: F = f0 + (1 - f0)(1 - v.h)^5
 fn fresnel_schlick(f0: vec3<f32>, v_dot_h: f32) -> vec3<f32> {
     return fresnel_schlick_f90(f0, 1.0, v_dot_h);
@@ -93,9 +100,7 @@ fn fresnel_schlick(f0: vec3<f32>, v_dot_h: f32) -> vec3<f32> {
 
 // Schlick Fresnel with grazing reflectance [Schlick 1994]: F = f0 + (f90 - f0)(1 - v.h)^5
 fn fresnel_schlick_f90(f0: vec3<f32>, f90: f32, v_dot_h: f32) -> vec3<f32> {
-    let f0s = saturate(f0);
-    let fc = refshade_pow5(1.0 - saturate(v_dot_h));
-    return f0s + (vec3<f32>(saturate(f90)) - f0s) * fc;
+    return refshade_schlick_mix(saturate(f0), vec3<f32>(saturate(f90)), v_dot_h);
 }
 
 // Roughness-aware ambient Fresnel [Lagarde, after Karis 2013], not reciprocal by design:
@@ -103,8 +108,7 @@ fn fresnel_schlick_f90(f0: vec3<f32>, f90: f32, v_dot_h: f32) -> vec3<f32> {
 fn fresnel_schlick_roughness(f0: vec3<f32>, n_dot_v: f32, roughness: f32) -> vec3<f32> {
     let f0s = saturate(f0);
     let grazing = 1.0 - saturate(roughness);
-    let fc = refshade_pow5(1.0 - saturate(n_dot_v));
-    return f0s + (max(f0s, vec3<f32>(grazing)) - f0s) * fc;
+    return refshade_schlick_mix(f0s, max(f0s, vec3<f32>(grazing)), n_dot_v);
 }
 
 // Lambert [Lambert 1760]: albedo / pi

@@ -33,9 +33,11 @@ fn aces_narkowicz(x: f32) -> f32 {
     return saturate(num / den);
 }
 
-// Hill's rational fit of the ACES RRT and sRGB ODT, per channel.
+// Hill's rational fit of the ACES RRT and sRGB ODT, per channel:
+// (v (v + 0.0245786) - 0.000090537) / (v (0.983729 v + 0.4329510) + 0.238081), with the
+// numerator factored as (v - r1)(v - r2) to avoid its cancellation near the root r1.
 fn refshade_rrt_and_odt_fit(v: vec3<f32>) -> vec3<f32> {
-    let a = v * (v + 0.0245786) - 0.000090537;
+    let a = (v - 0.00325302590348047) * (v + 0.02783162590348047);
     let b = v * (0.983729 * v + 0.4329510) + 0.238081;
     return a / b;
 }
@@ -82,16 +84,23 @@ fn khr_pbr_neutral(rgb: vec3<f32>) -> vec3<f32> {
     let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
     let x = min(c.x, min(c.y, c.z));
     let f90 = REFSHADE_PBR_NEUTRAL_F90;
-    // The offset f: x - x^2 / (4 F90) in the toe, F90 above it.
-    let offset = select(f90, x - x * x / (4.0 * f90), x <= 2.0 * f90);
-    let shifted = c - vec3<f32>(offset);
+    // c - f, with the offset f = x - x^2 / (4 F90) in the toe written as
+    // (c - x) + x^2 / (4 F90) so that the smallest channel keeps its precision; F90 above it.
+    let toe = (c - vec3<f32>(x)) + vec3<f32>(x * x / (4.0 * REFSHADE_PBR_NEUTRAL_F90));
+    let shifted = select(c - vec3<f32>(f90), toe, x <= 2.0 * f90);
     let peak = max(shifted.x, max(shifted.y, shifted.z));
     let ks = REFSHADE_PBR_NEUTRAL_START;
     if peak <= ks {
         return shifted;
     }
-    // Compressed peak p_n = 1 - (1 - Ks)^2 / (p + 1 - 2 Ks), then a blend towards white.
-    let new_peak = 1.0 - ((1.0 - ks) * (1.0 - ks)) / (peak + (1.0 - 2.0 * ks));
-    let g = 1.0 / (REFSHADE_PBR_NEUTRAL_DESATURATION * (peak - new_peak) + 1.0);
-    return shifted * (new_peak / peak * g) + vec3<f32>(new_peak * (1.0 - g));
+    // Compressed peak p_n = 1 - d^2 / (q + d) with q = p - Ks, d = 1 - Ks, and p - p_n from its
+    // own form q^2 / (q + d), so that neither cancels. Blend towards white: g = 1 / (t + 1),
+    // 1 - g = t / (t + 1), t = Kd (p - p_n).
+    let q = peak - ks;
+    let d = 1.0 - REFSHADE_PBR_NEUTRAL_START;
+    let new_peak = 1.0 - d * d / (q + d);
+    let peak_drop = q * q / (q + d);
+    let t = REFSHADE_PBR_NEUTRAL_DESATURATION * peak_drop;
+    let g = 1.0 / (t + 1.0);
+    return shifted * (new_peak / peak * g) + vec3<f32>(new_peak * (t / (t + 1.0)));
 }

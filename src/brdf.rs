@@ -132,6 +132,15 @@ pub fn v_smith_ggx_correlated<T: Real>(n_dot_v: T, n_dot_l: T, alpha: Alpha<T>) 
     T::lit(0.5) / (ggx_v + ggx_l)
 }
 
+/// f0 (1 − F_c) + f90 F_c with F_c = (1 − c)⁵: Schlick's interpolation written as two
+/// non-negative terms, with 1 − F_c from [`one_minus_pow5_complement`], so that neither
+/// f90 < f0 nor grazing c cancels. Equal to f0 + (f90 − f0) F_c.
+#[inline]
+fn schlick_mix<T: Real>(f0: T::Vec3, f90: T::Vec3, c: T) -> T::Vec3 {
+    let c = c.saturate();
+    f0 * one_minus_pow5_complement(c) + f90 * pow5(T::ONE - c)
+}
+
 /// Schlick's Fresnel F = f0 + (1 − f0)(1 − c)⁵ with c = v·h [Schlick 1994].
 ///
 /// c and each component of f0 are clamped to `[0, 1]`.
@@ -146,9 +155,7 @@ pub fn fresnel_schlick<T: Real>(f0: T::Vec3, v_dot_h: T) -> T::Vec3 {
 /// c, f90 and each component of f0 are clamped to `[0, 1]`.
 #[inline]
 pub fn fresnel_schlick_f90<T: Real>(f0: T::Vec3, f90: T, v_dot_h: T) -> T::Vec3 {
-    let f0 = f0.saturate();
-    let fc = pow5(T::ONE - v_dot_h.saturate());
-    f0 + (T::Vec3::splat(f90.saturate()) - f0) * fc
+    schlick_mix::<T>(f0.saturate(), T::Vec3::splat(f90.saturate()), v_dot_h)
 }
 
 /// Roughness-aware Fresnel for ambient and image-based light,
@@ -164,8 +171,7 @@ pub fn fresnel_schlick_roughness<T: Real>(
 ) -> T::Vec3 {
     let f0 = f0.saturate();
     let grazing = T::ONE - roughness.0.saturate();
-    let fc = pow5(T::ONE - n_dot_v.saturate());
-    f0 + (f0.map(|c| c.max(grazing)) - f0) * fc
+    schlick_mix::<T>(f0, f0.map(|c| c.max(grazing)), n_dot_v)
 }
 
 /// Lambertian diffuse, albedo / π [Lambert 1760].

@@ -783,7 +783,7 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "f0 + (1 − f0) (1 − v·h)⁵",
         source: "Schlick 1994",
-        tolerance: Tolerance::new(8.0, 1e-7),
+        tolerance: Tolerance::new(8.0, 0.0),
         eval: eval!(a => brdf::fresnel_schlick::<T>(a.vec3(), a.real())),
     },
     Entry {
@@ -793,7 +793,7 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "f0 + (f90 − f0) (1 − v·h)⁵",
         source: "Schlick 1994",
-        tolerance: Tolerance::new(8.0, 3e-7),
+        tolerance: Tolerance::new(8.0, 0.0),
         eval: eval!(a => brdf::fresnel_schlick_f90::<T>(a.vec3(), a.real(), a.real())),
     },
     Entry {
@@ -803,7 +803,7 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "f0 + (max(1 − r, f0) − f0) (1 − n·v)⁵",
         source: "Lagarde 2011, after Karis 2013; not reciprocal, by design",
-        tolerance: Tolerance::new(8.0, 1e-7),
+        tolerance: Tolerance::new(10.0, 0.0),
         eval: eval!(a => brdf::fresnel_schlick_roughness::<T>(a.vec3(), a.real(), a.roughness())),
     },
     Entry {

@@ -62,10 +62,19 @@ pub fn aces_narkowicz<T: Real>(x: T) -> T {
     (num / den).saturate()
 }
 
-/// Hill's rational fit of the ACES RRT and sRGB ODT.
+/// The roots of Hill's numerator v² + 0.0245786 v − 0.000090537, to 17 digits.
+pub(crate) const RRT_NUMERATOR_ROOTS: [f64; 2] =
+    [0.003_253_025_903_480_47, -0.027_831_625_903_480_47];
+
+/// Hill's rational fit of the ACES RRT and sRGB ODT,
+/// (v (v + 0.0245786) − 0.000090537) / (v (0.983729 v + 0.4329510) + 0.238081).
+///
+/// The numerator is evaluated in its factored form (v − r₁)(v − r₂), which has no
+/// cancellation near its positive root v ≈ 0.00325.
 #[inline]
 fn rrt_and_odt_fit<T: Real>(v: T) -> T {
-    let a = v * (v + T::lit(0.0245786)) - T::lit(0.000090537);
+    let [r1, r2] = RRT_NUMERATOR_ROOTS;
+    let a = (v - T::lit(r1)) * (v - T::lit(r2));
     let b = v * (T::lit(0.983729) * v + T::lit(0.4329510)) + T::lit(0.238081);
     a / b
 }
@@ -132,19 +141,26 @@ pub fn khr_pbr_neutral<T: Real>(rgb: T::Vec3) -> T::Vec3 {
     let c = rgb.map(hdr_input);
     let x = c.x().min(c.y()).min(c.z());
     let f90 = T::lit(PBR_NEUTRAL_F90);
-    let offset = if x <= T::lit(2.0) * f90 {
-        x - x * x / (T::lit(4.0) * f90)
+    // c − f, with f = x − x² / (4 F90) in the toe written as (c − x) + x² / (4 F90): the
+    // smallest channel then keeps its precision instead of cancelling against f.
+    let c = if x <= T::lit(2.0) * f90 {
+        (c - T::Vec3::splat(x)) + T::Vec3::splat(x * x / T::lit(4.0 * PBR_NEUTRAL_F90))
     } else {
-        f90
+        c - T::Vec3::splat(f90)
     };
-    let c = c - T::Vec3::splat(offset);
     let peak = c.x().max(c.y()).max(c.z());
     let ks = T::lit(PBR_NEUTRAL_START);
     if peak <= ks {
         return c;
     }
-    let d2 = T::lit((1.0 - PBR_NEUTRAL_START) * (1.0 - PBR_NEUTRAL_START));
-    let new_peak = T::ONE - d2 / (peak + T::lit(1.0 - 2.0 * PBR_NEUTRAL_START));
-    let g = T::ONE / (T::lit(PBR_NEUTRAL_DESATURATION) * (peak - new_peak) + T::ONE);
-    c * (new_peak / peak * g) + T::Vec3::splat(new_peak * (T::ONE - g))
+    // With q = p − Ks and d = 1 − Ks: p_n = 1 − d² / (q + d), and p − p_n = q² / (q + d),
+    // each computed from its own form so that neither cancels (p_n ≈ p near Ks, p_n ≈ 1 for
+    // large p); 1 − g = t / (t + 1) with t = Kd (p − p_n).
+    let q = peak - ks;
+    let d = T::lit(1.0 - PBR_NEUTRAL_START);
+    let new_peak = T::ONE - d * d / (q + d);
+    let peak_drop = q * q / (q + d);
+    let t = T::lit(PBR_NEUTRAL_DESATURATION) * peak_drop;
+    let g = T::ONE / (t + T::ONE);
+    c * (new_peak / peak * g) + T::Vec3::splat(new_peak * (t / (t + T::ONE)))
 }

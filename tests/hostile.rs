@@ -1,0 +1,74 @@
+//! SPEC.md's hostile inputs through every catalogue function, in both precisions: every
+//! finite input gives a finite result, and no NaN-free input gives a NaN.
+
+use refshade::catalogue::{Precision, CATALOGUE};
+use refshade::inputs;
+
+fn check<T: Precision>(failures: &mut Vec<String>) {
+    for entry in CATALOGUE {
+        let batch = inputs::hostile(entry, 0xBAD_1A9u64, 4000);
+        for i in 0..batch.len() {
+            let (reals, uints) = batch.row(i);
+            let values: Vec<T> = reals.iter().map(|x| T::lit(*x)).collect();
+            let out = entry
+                .eval_slices::<T>(&values, uints)
+                .expect("rows match the entry");
+            let out = &out[..entry.output.len()];
+            let finite_in = values.iter().all(|v| v.is_finite());
+            let nan_free_in = !values.iter().any(|v| v.is_nan());
+            if (finite_in && !out.iter().all(|v| v.is_finite()))
+                || (nan_free_in && out.iter().any(|v| v.is_nan()))
+            {
+                failures.push(format!(
+                    "{} ({}): {:?} {:?} -> {:?}",
+                    entry.name,
+                    std::any::type_name::<T>(),
+                    reals,
+                    uints,
+                    out
+                ));
+            }
+        }
+    }
+}
+
+#[test]
+fn hostile_inputs_give_finite_results() {
+    let mut failures = Vec::new();
+    check::<f32>(&mut failures);
+    check::<f64>(&mut failures);
+    let shown: Vec<&String> = failures.iter().take(20).collect();
+    assert!(
+        failures.is_empty(),
+        "{} hostile rows broke the promise:\n{:#?}",
+        failures.len(),
+        shown
+    );
+}
+
+#[test]
+fn hostile_table_covers_spec_values() {
+    // SPEC.md's table: roughness 0, 1e-4, 0.045, 1; cosines -1e-3, 0, 1e-6, 1, 1 + 1 ulp;
+    // f0 of 0 and 1; NaN, ±∞, 1e30.
+    use refshade::catalogue::Domain;
+    for v in [0.0, 1e-4, 0.045, 1.0] {
+        assert!(Domain::Roughness.edges().contains(&v));
+    }
+    let hostile = Domain::Cosine.hostile();
+    for v in [
+        -1e-3,
+        0.0,
+        1e-6,
+        1.0,
+        1.0 + f32::EPSILON as f64,
+        1e30,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ] {
+        assert!(hostile.contains(&v), "{v}");
+    }
+    assert!(hostile.iter().any(|v| v.is_nan()));
+    for v in [0.0, 1.0] {
+        assert!(Domain::Reflectance.edges().contains(&v));
+    }
+}
