@@ -27,16 +27,44 @@ fn importance_sample_ggx(xi: vec2<f32>, alpha: f32) -> vec3<f32> {
     return vec3<f32>(sin_theta * cos(phi), sin_theta * sin(phi), cos_theta);
 }
 
+// GGX visible-normal sampling [Heitz 2018; Dupuy and Benyoub 2023]: a tangent-space half
+// vector with density G1(v) max(0, v.h) D(h) / (n.v), by the spherical-cap construction.
+// v.z is clamped to >= 0; a zero v is taken as the normal.
+fn importance_sample_ggx_visible(xi: vec2<f32>, v: vec3<f32>, alpha: f32) -> vec3<f32> {
+    let a = clamp(alpha, REFSHADE_ALPHA_FLOOR, 1.0);
+    // v in the configuration where the microsurface is the unit hemisphere.
+    let stretched = vec3<f32>(a * v.x, a * v.y, max(v.z, 0.0));
+    let len2 = dot(stretched, stretched);
+    let wi = select(vec3<f32>(0.0, 0.0, 1.0), stretched / sqrt(len2), len2 > 0.0);
+    // A uniform direction on the spherical cap z >= -wi.z, offset by wi: a visible normal.
+    let phi = (2.0 * REFSHADE_PI) * saturate(xi.x);
+    // z = (1 - xi.y)(1 + wi.z) - wi.z as 1 - s, s = xi.y (1 + wi.z): neither z nor
+    // sin^2 theta = s (2 - s) cancels.
+    let s = saturate(xi.y) * (1.0 + wi.z);
+    let z = 1.0 - s;
+    let sin_theta = sqrt(max(s * (2.0 - s), 0.0));
+    let h = vec3<f32>(sin_theta * cos(phi), sin_theta * sin(phi), z) + wi;
+    // Back to the microsurface of width alpha.
+    let unstretched = vec3<f32>(a * h.x, a * h.y, max(h.z, 0.0));
+    let len2_h = dot(unstretched, unstretched);
+    return select(vec3<f32>(0.0, 0.0, 1.0), unstretched / sqrt(len2_h), len2_h > 0.0);
+}
+
 // Split-sum DFG term (scale, bias), E_spec = f0 scale + bias [Karis 2013]:
-// the integral of ((1 - Fc), Fc) f/F cos(theta_l), Fc = (1 - v.h)^5, by GGX importance
-// sampling at the Hammersley set. model: DFG_MODEL_SCHLICK_GGX or DFG_MODEL_HEIGHT_CORRELATED.
+// the integral of ((1 - Fc), Fc) f/F cos(theta_l), Fc = (1 - v.h)^5, from visible-normal
+// samples at the Hammersley set shifted by half a cell; each weight is G2 / G1(v).
+// model: DFG_MODEL_SCHLICK_GGX or DFG_MODEL_HEIGHT_CORRELATED.
 fn dfg(n_dot_v: f32, roughness: f32, model: u32, samples: u32) -> vec2<f32> {
     let nv = clamp(n_dot_v, REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
     let r = saturate(roughness);
     let alpha = r * r;
     let k = k_ibl(r);
     let v = vec3<f32>(sqrt((1.0 - nv) * (1.0 + nv)), 0.0, nv);
+    // 1 / G1(v) of the sampling density.
+    let inv_g1_v = 1.0 + lambda_ggx(nv, alpha);
     let n = max(samples, 1u);
+    // A midpoint rule rather than a left-endpoint one: no bias of 0.5 / n.
+    let half_cell = 0.5 / f32(n);
     var scale = 0.0;
     var bias = 0.0;
     // Blocked summation (partial sums of DFG_SUM_BLOCK terms) keeps the f32 rounding error
@@ -46,19 +74,20 @@ fn dfg(n_dot_v: f32, roughness: f32, model: u32, samples: u32) -> vec2<f32> {
         var block_bias = 0.0;
         let last = min(n, first + DFG_SUM_BLOCK);
         for (var i = first; i < last; i++) {
-            let h = importance_sample_ggx(hammersley(i, n), alpha);
+            let point = hammersley(i, n);
+            let xi = vec2<f32>(point.x + half_cell, point.y + half_cell);
+            let h = importance_sample_ggx_visible(xi, v, alpha);
             let v_dot_h = saturate(dot(v, h));
-            let l = h * (2.0 * v_dot_h) - v;
-            let n_dot_l = l.z;
-            let n_dot_h = h.z;
-            if n_dot_l > 0.0 && n_dot_h > 0.0 {
-                // f/F cos(theta_l) / pdf(l), pdf(l) = D (n.h) / (4 v.h).
-                var weight: f32;
+            let n_dot_l = min(2.0 * v_dot_h * h.z - nv, 1.0);
+            if n_dot_l > 0.0 {
+                // f/F cos(theta_l) / pdf(l) = G2 / G1(v), pdf(l) = G1(v) D / (4 n.v).
+                var g2: f32;
                 if model == DFG_MODEL_SCHLICK_GGX {
-                    weight = g_smith_schlick_ggx(nv, n_dot_l, k) * v_dot_h / (n_dot_h * nv);
+                    g2 = g_smith_schlick_ggx(nv, n_dot_l, k);
                 } else {
-                    weight = 4.0 * v_smith_ggx_correlated(nv, n_dot_l, alpha) * n_dot_l * v_dot_h / n_dot_h;
+                    g2 = g_smith_ggx_correlated(nv, n_dot_l, alpha);
                 }
+                let weight = g2 * inv_g1_v;
                 let fc = refshade_pow5(1.0 - v_dot_h);
                 block_scale += (1.0 - fc) * weight;
                 block_bias += fc * weight;

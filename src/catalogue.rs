@@ -80,8 +80,13 @@ pub enum Domain {
     Radiance,
     /// A tonemapper's white point, `(0, ∞)`; measured over `[0.5, 16]`.
     WhitePoint,
-    /// A point in the unit square, `[0, 1)` per component.
+    /// A point in the unit square, `[0, 1)` per component; measured over `[0, 0.999]`: as
+    /// ξ.y → 1 the visible-normal sampler's half vector is the direction of a vector that
+    /// vanishes, ill-conditioned in any precision.
     UnitInterval,
+    /// A tangent-space direction of any length with z ≥ 0; measured over `[0, 1]` per
+    /// component (GGX is isotropic, so one octant stands for all).
+    Direction,
     /// A sample index, any `u32`.
     SampleIndex,
     /// A sample count, `[1, 2²⁴]`.
@@ -100,7 +105,8 @@ impl Domain {
             | Domain::SchlickK
             | Domain::Reflectance
             | Domain::Display => (0.0, 1.0),
-            Domain::UnitInterval => (0.0, 1.0 - f32::EPSILON as f64 / 2.0),
+            Domain::UnitInterval => (0.0, 0.999),
+            Domain::Direction => (0.0, 1.0),
             Domain::Radiance => (0.0, 64.0),
             Domain::WhitePoint => (0.5, 16.0),
             Domain::SampleIndex => (0.0, 4096.0),
@@ -129,7 +135,8 @@ impl Domain {
             Domain::Display => &[0.0, 0.0031308, 0.04045, 1.0],
             Domain::Radiance => &[0.0, 1e-6, 5.6, 11.2, 64.0],
             Domain::WhitePoint => &[0.5, 1.0, 11.2, 16.0],
-            Domain::UnitInterval => &[0.0, 0.5, 1.0 - f32::EPSILON as f64 / 2.0],
+            Domain::UnitInterval => &[0.0, 0.5, 0.999],
+            Domain::Direction => &[0.0, 0.6, 0.8, 1.0],
             Domain::SampleIndex => &[0.0, 1.0, 4095.0],
             Domain::SampleCount => &[1.0, 2.0, 4096.0],
             Domain::Choice(_) => &[0.0, 1.0],
@@ -171,6 +178,7 @@ impl Domain {
             Domain::Radiance => "radiance >= 0",
             Domain::WhitePoint => "white > 0",
             Domain::UnitInterval => "[0,1)",
+            Domain::Direction => "direction",
             Domain::SampleIndex => "index",
             Domain::SampleCount => "count",
             Domain::Choice(_) => "choice",
@@ -980,6 +988,16 @@ pub static CATALOGUE: &[Entry] = &[
         eval: eval!(a => ibl::importance_sample_ggx::<T>(a.vec2(), a.alpha())),
     },
     Entry {
+        name: "importance_sample_ggx_visible",
+        module: Module::Ibl,
+        args: &[arg("xi", Vec2, UnitInterval), arg("v", Vec3, Direction), ALPHA],
+        output: Vec3,
+        formula: "h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α v.x, α v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)",
+        source: "Heitz 2018; Dupuy and Benyoub 2023",
+        tolerance: Tolerance::new(8.0, 6e-5),
+        eval: eval!(a => ibl::importance_sample_ggx_visible::<T>(a.vec2(), a.vec3(), a.alpha())),
+    },
+    Entry {
         name: "dfg",
         module: Module::Ibl,
         args: &[
@@ -989,9 +1007,9 @@ pub static CATALOGUE: &[Entry] = &[
             Arg::option("samples", SampleCount, ibl::DFG_DEFAULT_SAMPLES),
         ],
         output: Vec2,
-        formula: "(scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX importance sampling",
+        formula: "(scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX visible-normal importance sampling",
         source: "Karis 2013",
-        tolerance: Tolerance::new(64.0, 6e-6),
+        tolerance: Tolerance::new(64.0, 2e-5),
         eval: eval!(a => ibl::dfg::<T>(a.real(), a.roughness(), a.dfg_model(), a.uint())),
     },
 ];

@@ -1,0 +1,381 @@
+//! Every catalogue function against an independent f64 transcription of SPEC.md (naive
+//! closed forms, a digit-loop radical inverse, the GGX CDF, quadrature for DFG), through the
+//! same `Entry::eval` that `refshade eval` uses: f64 within 1e-11 relative, f32 within 2e-5
+//! relative (or the catalogue's absolute bound, for results near zero).
+
+mod common;
+
+use std::f64::consts::PI;
+
+use common::{d_ggx, dfg_quadrature, g1_schlick, lambda_ggx, schlick, v_correlated};
+use refshade::catalogue::{self, Inputs, CATALOGUE};
+use refshade::inputs;
+
+type Reference = fn(&[f64], &[u32]) -> Vec<f64>;
+
+fn v3(r: &[f64]) -> [f64; 3] {
+    [r[0], r[1], r[2]]
+}
+
+fn hable(x: f64) -> f64 {
+    let (a, b, c, d, e, f) = (0.15, 0.50, 0.10, 0.20, 0.02, 0.30);
+    (x * (a * x + c * b) + d * e) / (x * (a * x + b) + d * f) - e / f
+}
+
+/// SPEC.md's shade-level clamps: perceptual roughness >= 0.045, n·v >= 1e-4.
+fn cook_torrance(f0: f64, nv: f64, nl: f64, nh: f64, vh: f64, r: f64) -> f64 {
+    let (r, nv) = (r.max(0.045), nv.max(1e-4));
+    let k = (r + 1.0) * (r + 1.0) / 8.0;
+    d_ggx(nh, r * r) * g1_schlick(nv, k) * g1_schlick(nl, k) * schlick(f0, 1.0, vh)
+        / (4.0 * nv * nl)
+}
+
+fn rows(m: [[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
+    m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
+}
+
+fn references() -> Vec<(&'static str, Reference)> {
+    vec![
+        ("d_ggx", |r, _| vec![d_ggx(r[0], r[1])]),
+        ("g1_schlick_ggx", |r, _| vec![g1_schlick(r[0], r[1])]),
+        ("g_smith_schlick_ggx", |r, _| {
+            vec![g1_schlick(r[0], r[2]) * g1_schlick(r[1], r[2])]
+        }),
+        ("k_direct", |r, _| vec![(r[0] + 1.0).powi(2) / 8.0]),
+        ("k_ibl", |r, _| vec![r[0] * r[0] / 2.0]),
+        ("lambda_ggx", |r, _| vec![lambda_ggx(r[0], r[1])]),
+        ("g_smith_ggx_correlated", |r, _| {
+            vec![1.0 / (1.0 + lambda_ggx(r[0], r[2]) + lambda_ggx(r[1], r[2]))]
+        }),
+        ("v_smith_ggx_correlated", |r, _| {
+            vec![v_correlated(r[0], r[1], r[2])]
+        }),
+        ("fresnel_schlick", |r, _| {
+            v3(r).iter().map(|f0| schlick(*f0, 1.0, r[3])).collect()
+        }),
+        ("fresnel_schlick_f90", |r, _| {
+            v3(r).iter().map(|f0| schlick(*f0, r[3], r[4])).collect()
+        }),
+        ("fresnel_schlick_roughness", |r, _| {
+            v3(r)
+                .iter()
+                .map(|f0| schlick(*f0, (1.0 - r[4]).max(*f0), r[3]))
+                .collect()
+        }),
+        ("diffuse_lambert", |r, _| {
+            v3(r).iter().map(|a| a / PI).collect()
+        }),
+        ("diffuse_burley", |r, _| {
+            let f90 = 0.5 + 2.0 * r[6] * r[5] * r[5];
+            let s = |x: f64| 1.0 + (f90 - 1.0) * (1.0 - x).powi(5);
+            v3(r).iter().map(|a| a / PI * s(r[4]) * s(r[3])).collect()
+        }),
+        ("specular_cook_torrance", |r, _| {
+            // Shade level: at n·l = 0 the BRDF's limit, not 0/0.
+            v3(r)
+                .iter()
+                .map(|f0| cook_torrance(*f0, r[3], r[4].max(1e-300), r[5], r[6], r[7]))
+                .collect()
+        }),
+        ("brdf_metallic_roughness", |r, _| {
+            let (m, rough, nv, nl, nh, vh) = (r[3], r[4], r[5], r[6], r[7], r[8]);
+            v3(r)
+                .iter()
+                .map(|albedo| {
+                    let f0 = 0.04 * (1.0 - m) + albedo * m;
+                    let f = schlick(f0, 1.0, vh);
+                    // Shade level: at n·l = 0 the BRDF's limit, not 0/0.
+                    let nl = nl.max(1e-300);
+                    (1.0 - f) * (1.0 - m) * albedo / PI + cook_torrance(f0, nv, nl, nh, vh, rough)
+                })
+                .collect()
+        }),
+        ("gamma_to_linear", |r, _| vec![r[0].powf(2.2)]),
+        ("linear_to_gamma", |r, _| vec![r[0].powf(1.0 / 2.2)]),
+        ("srgb_to_linear", |r, _| {
+            vec![if r[0] <= 0.04045 {
+                r[0] / 12.92
+            } else {
+                ((r[0] + 0.055) / 1.055).powf(2.4)
+            }]
+        }),
+        ("linear_to_srgb", |r, _| {
+            vec![if r[0] <= 0.0031308 {
+                12.92 * r[0]
+            } else {
+                1.055 * r[0].powf(1.0 / 2.4) - 0.055
+            }]
+        }),
+        ("hable", |r, _| vec![hable(r[0])]),
+        ("uncharted2", |r, _| {
+            vec![(hable(2.0 * r[0]) / hable(11.2)).min(1.0)]
+        }),
+        ("aces_narkowicz", |r, _| {
+            let x = r[0];
+            vec![(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)]
+        }),
+        ("aces_hill", |r, _| {
+            let input = [
+                [0.59719, 0.35458, 0.04823],
+                [0.07600, 0.90834, 0.01566],
+                [0.02840, 0.13383, 0.83777],
+            ];
+            let output = [
+                [1.60475, -0.53108, -0.07367],
+                [-0.10208, 1.10813, -0.00605],
+                [-0.00327, -0.07276, 1.07602],
+            ];
+            let fit = |v: f64| {
+                (v * (v + 0.0245786) - 0.000090537) / (v * (0.983729 * v + 0.4329510) + 0.238081)
+            };
+            rows(output, rows(input, v3(r)).map(fit))
+                .iter()
+                .map(|c| c.clamp(0.0, 1.0))
+                .collect()
+        }),
+        ("reinhard", |r, _| vec![r[0] / (1.0 + r[0])]),
+        ("reinhard_extended", |r, _| {
+            let (x, w) = (r[0], r[1]);
+            vec![(x * (1.0 + x / (w * w)) / (1.0 + x)).min(1.0)]
+        }),
+        ("khr_pbr_neutral", |r, _| {
+            // The Khronos sample code's shape: offset, peak test, newPeak, then mix with
+            // 1 - 1/(...) as the weight of white.
+            let mut c = v3(r);
+            let x = c[0].min(c[1]).min(c[2]);
+            let offset = if x < 0.08 { x - 6.25 * x * x } else { 0.04 };
+            c = c.map(|v| v - offset);
+            let peak = c[0].max(c[1]).max(c[2]);
+            let start = 0.8 - 0.04;
+            if peak < start {
+                return c.to_vec();
+            }
+            let d = 1.0 - start;
+            let new_peak = 1.0 - d * d / (peak + d - start);
+            let g = 1.0 - 1.0 / (0.15 * (peak - new_peak) + 1.0);
+            c.map(|v| v * new_peak / peak * (1.0 - g) + new_peak * g)
+                .to_vec()
+        }),
+        ("hammersley", |_, u| {
+            let (i, n) = (u[0], u[1]);
+            let (mut bits, mut inverse, mut place) = (i, 0.0, 0.5);
+            while bits > 0 {
+                inverse += (bits & 1) as f64 * place;
+                bits >>= 1;
+                place /= 2.0;
+            }
+            vec![i as f64 / n as f64, inverse]
+        }),
+        ("importance_sample_ggx", |r, _| {
+            // From the GGX CDF in θ, P = tan²θ / (α² + tan²θ): tan²θ = α² ξ / (1 − ξ).
+            let (u, w, alpha) = (r[0], r[1], r[2]);
+            let tan2 = alpha * alpha * w / (1.0 - w);
+            let (cos_t, sin_t) = (1.0 / (1.0 + tan2).sqrt(), (tan2 / (1.0 + tan2)).sqrt());
+            let phi = 2.0 * PI * u;
+            vec![sin_t * phi.cos(), sin_t * phi.sin(), cos_t]
+        }),
+    ]
+}
+
+fn relative(value: f64, reference: f64) -> f64 {
+    if value == reference {
+        0.0
+    } else {
+        (value - reference).abs() / reference.abs()
+    }
+}
+
+#[test]
+fn every_function_matches_its_independent_reference() {
+    let refs = references();
+    let mut failures = Vec::new();
+    // dfg is checked against quadrature below; the visible-normal sampler has no closed form
+    // of its ξ-to-h map, and is checked by its distribution (chi-square) in physics.rs.
+    for entry in CATALOGUE
+        .iter()
+        .filter(|e| !["dfg", "importance_sample_ggx_visible"].contains(&e.name))
+    {
+        let reference = refs.iter().find(|(n, _)| *n == entry.name).map(|(_, f)| *f);
+        let Some(reference) = reference else {
+            failures.push(format!("{}: no independent reference", entry.name));
+            continue;
+        };
+        let mut batch = inputs::random(entry, 0x0DDBA11, 400);
+        batch.extend(&inputs::grid(entry, 600));
+        let (mut worst64, mut worst32) = (0.0f64, 0.0f64);
+        for i in 0..batch.len() {
+            let (reals, uints) = batch.row(i);
+            if entry.name == "importance_sample_ggx" && reals[2] == 0.0 {
+                continue; // α = 0 is outside the closed form's domain (a delta).
+            }
+            let want = reference(reals, uints);
+            let r64 = Inputs {
+                reals: reals.to_vec(),
+                uints: uints.to_vec(),
+            };
+            let r32 = Inputs {
+                reals: reals.iter().map(|x| *x as f32).collect(),
+                uints: uints.to_vec(),
+            };
+            let got64 = entry.eval::<f64>(&r64).unwrap();
+            let got32 = entry.eval::<f32>(&r32).unwrap();
+            for c in 0..want.len() {
+                if !want[c].is_finite() {
+                    continue; // a pole of the naive form (a cosine of exactly 0)
+                }
+                let e64 = relative(got64[c], want[c]);
+                let e32 = relative(got32[c] as f64, want[c]);
+                let abs32 = (got32[c] as f64 - want[c]).abs();
+                if e64 > 1e-11 && (got64[c] - want[c]).abs() > 1e-14 {
+                    failures.push(format!(
+                        "{} f64 at {:?} {:?}: {} vs {}",
+                        entry.name, reals, uints, got64[c], want[c]
+                    ));
+                }
+                if e32 > 2e-5 && abs32 > entry.tolerance.abs.max(1e-12) {
+                    failures.push(format!(
+                        "{} f32 at {:?} {:?}: {} vs {}",
+                        entry.name, reals, uints, got32[c], want[c]
+                    ));
+                }
+                if abs32 > entry.tolerance.abs {
+                    worst32 = worst32.max(e32);
+                }
+                if (got64[c] - want[c]).abs() > 1e-14 {
+                    worst64 = worst64.max(e64);
+                }
+            }
+        }
+        println!(
+            "{:<26} f64 rel {:>9.2e}   f32 rel {:>9.2e}",
+            entry.name, worst64, worst32
+        );
+    }
+    let shown: Vec<&String> = failures.iter().take(20).collect();
+    assert!(
+        failures.is_empty(),
+        "{} mismatches:\n{:#?}",
+        failures.len(),
+        shown
+    );
+}
+
+#[test]
+fn every_reference_names_a_catalogue_function() {
+    for (name, _) in references() {
+        assert!(catalogue::find(name).is_ok(), "{name}");
+    }
+}
+
+#[test]
+fn dfg_converges_to_the_quadrature_integral() {
+    let dfg = catalogue::find("dfg").unwrap();
+    let mut worst = [0.0f64; 3];
+    for (code, model) in catalogue::DFG_MODEL_NAMES.iter().enumerate() {
+        for n_dot_v in [0.05, 0.2, 0.5, 0.8, 1.0] {
+            for roughness in [0.05, 0.25, 0.5, 0.75, 1.0] {
+                let (scale, bias) = dfg_quadrature(n_dot_v, roughness, code == 1);
+                for (slot, samples) in [(0, 65536u32), (1, 1024)] {
+                    let uints = vec![code as u32, samples];
+                    let r64 = Inputs {
+                        reals: vec![n_dot_v, roughness],
+                        uints: uints.clone(),
+                    };
+                    let r32 = Inputs {
+                        reals: vec![n_dot_v as f32, roughness as f32],
+                        uints,
+                    };
+                    let got64 = dfg.eval::<f64>(&r64).unwrap();
+                    let got32 = dfg.eval::<f32>(&r32).unwrap();
+                    for (got, want) in [
+                        (got64[0], scale),
+                        (got64[1], bias),
+                        (got32[0] as f64, scale),
+                        (got32[1] as f64, bias),
+                    ] {
+                        let err = (got - want).abs();
+                        worst[slot] = worst[slot].max(err);
+                        let bound = if samples == 65536 { 1e-4 } else { 1e-3 };
+                        assert!(err <= bound, "{model} n·v {n_dot_v} r {roughness} {samples} samples: {got} vs {want}");
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "dfg max |error| vs quadrature: 65536 samples {:.2e}, 1024 samples {:.2e}",
+        worst[0], worst[1]
+    );
+}
+
+#[test]
+fn quadrature_is_accurate_where_the_answer_is_known() {
+    // Lambert's directional albedo is exactly 1 from every direction.
+    for n_dot_v in [0.05, 0.5, 1.0] {
+        let lambert = common::directional_albedo(n_dot_v, 0.5, |_| 1.0 / PI);
+        assert!((lambert - 1.0).abs() < 1e-7, "{lambert}");
+    }
+    // From v = n, l = reflect(v, h) lies above the horizon exactly for θ_h < 45°, so
+    // ∫ D (n·h) / (4 v·h) dω_l = P(θ_h < 45°) = tan²45° / (α² + tan²45°) = 1 / (1 + α²).
+    for alpha in [0.002, 0.05, 0.3, 1.0] {
+        let d = common::directional_albedo(1.0, alpha, |c| {
+            d_ggx(c.n_dot_h, alpha) * c.n_dot_h / (4.0 * c.v_dot_h * c.n_dot_l)
+        });
+        let want = 1.0 / (1.0 + alpha * alpha);
+        assert!((d - want).abs() < 1e-7, "α {alpha}: {d} vs {want}");
+    }
+}
+
+#[test]
+#[ignore]
+fn dfg_error_map() {
+    let dfg = catalogue::find("dfg").unwrap();
+    for code in 0..2u32 {
+        for n_dot_v in [0.01, 0.05, 0.2, 0.5, 1.0] {
+            for roughness in [0.05, 0.25, 0.5, 0.75, 1.0] {
+                let (scale, bias) = dfg_quadrature(n_dot_v, roughness, code == 1);
+                let got = dfg
+                    .eval::<f64>(&Inputs {
+                        reals: vec![n_dot_v, roughness],
+                        uints: vec![code, 65536],
+                    })
+                    .unwrap();
+                let (s2, b2) = {
+                    let alpha = roughness * roughness;
+                    let f = |c: common::Cosines| {
+                        d_ggx(c.n_dot_h, alpha)
+                            * if code == 1 {
+                                v_correlated(c.n_dot_v, c.n_dot_l, alpha)
+                            } else {
+                                let k = alpha / 2.0;
+                                g1_schlick(c.n_dot_v, k) * g1_schlick(c.n_dot_l, k)
+                                    / (4.0 * c.n_dot_v * c.n_dot_l)
+                            }
+                    };
+                    let fc = |c: common::Cosines| (1.0 - c.v_dot_h).powi(5);
+                    (
+                        common::directional_albedo_with(n_dot_v, alpha, 32, |c| {
+                            (1.0 - fc(c)) * f(c)
+                        }),
+                        common::directional_albedo_with(n_dot_v, alpha, 32, |c| fc(c) * f(c)),
+                    )
+                };
+                let got1k = dfg
+                    .eval::<f64>(&Inputs {
+                        reals: vec![n_dot_v, roughness],
+                        uints: vec![code, 1024],
+                    })
+                    .unwrap();
+                println!(
+                    "{code} nv {n_dot_v} r {roughness}: {:+.2e} {:+.2e}  1024: {:+.2e} {:+.2e}  quad 16 vs 32: {:.1e} {:.1e}",
+                    got[0] - scale,
+                    got[1] - bias,
+                    got1k[0] - scale,
+                    got1k[1] - bias,
+                    scale - s2,
+                    bias - b2
+                );
+            }
+        }
+    }
+}
