@@ -32,11 +32,10 @@ impl Batch {
 
     /// The number of rows.
     pub fn len(&self) -> usize {
-        if self.real_slots > 0 {
-            self.reals.len() / self.real_slots
-        } else {
-            self.uints.len() / self.uint_slots.max(1)
-        }
+        self.reals
+            .len()
+            .checked_div(self.real_slots)
+            .unwrap_or_else(|| self.uints.len() / self.uint_slots.max(1))
     }
 
     /// True when the batch has no rows.
@@ -106,7 +105,7 @@ impl SplitMix64 {
 
     /// A uniform index in `[0, n)`; requires n > 0.
     pub fn below(&mut self, n: usize) -> usize {
-        ((self.next_u64() >> 32) * n as u64 >> 32) as usize
+        (((self.next_u64() >> 32) * n as u64) >> 32) as usize
     }
 }
 

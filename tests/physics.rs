@@ -27,6 +27,9 @@ const QUADRATURE_TOLERANCE: f64 = 1e-6;
 /// excess is 2e-4. Real dielectrics stay below (fresh snow, the brightest, is about 0.9).
 const MAX_CONSERVING_BASE_COLOUR: f64 = 0.89;
 
+type Scalar = fn(f64) -> f64;
+type Colour = fn(DVec3) -> DVec3;
+
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
@@ -160,7 +163,7 @@ proptest! {
     #[test]
     fn tonemappers_are_monotone_and_within_unit_range(x in 0.0..1e4f64, step in 0.0..10.0f64, grey in 0.0..1e3f64, tint in (0.0..=1.0f64, 0.0..=1.0f64, 0.0..=1.0f64), scale in 1.0..4.0f64) {
         let y = x + step;
-        let scalar: [(&str, fn(f64) -> f64); 5] = [
+        let scalar: [(&str, Scalar); 5] = [
             ("uncharted2", uncharted2),
             ("aces_narkowicz", aces_narkowicz),
             ("reinhard", reinhard),
@@ -171,7 +174,7 @@ proptest! {
             prop_assert!(f(x) <= f(y), "{name} falls between {x} and {y}");
             prop_assert!((0.0..=1.0).contains(&f(x)), "{name}({x}) = {}", f(x));
         }
-        let vector: [(&str, fn(DVec3) -> DVec3); 2] = [("aces_hill", aces_hill::<f64>), ("khr_pbr_neutral", khr_pbr_neutral::<f64>)];
+        let vector: [(&str, Colour); 2] = [("aces_hill", aces_hill::<f64>), ("khr_pbr_neutral", khr_pbr_neutral::<f64>)];
         let rgb = DVec3::new(tint.0, tint.1, tint.2) * grey;
         for (name, f) in vector {
             let (a, b) = (f(rgb), f(rgb * scale));

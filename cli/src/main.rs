@@ -55,6 +55,16 @@ fn main() -> ExitCode {
             print!("{e}");
             return ExitCode::SUCCESS;
         }
+        Err(e)
+            if matches!(
+                e.kind(),
+                clap::error::ErrorKind::MissingSubcommand
+                    | clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) =>
+        {
+            eprintln!("refshade: expected a command, eval or list (see `refshade --help`)");
+            return ExitCode::from(2);
+        }
         Err(e) => {
             let rendered = e.to_string();
             let line = rendered

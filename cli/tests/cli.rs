@@ -1,0 +1,247 @@
+//! The real `refshade` binary: `eval` against closed forms written here, its output format,
+//! `list`, and every kind of bad input (exit status 2, one line on stderr, no panic).
+
+use std::f64::consts::PI;
+use std::process::{Command, Output};
+
+fn refshade(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_refshade"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn values(args: &[&str]) -> Vec<f64> {
+    let out = refshade(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout)
+        .unwrap()
+        .split_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect()
+}
+
+fn assert_close(args: &[&str], want: &[f64]) {
+    let f32_values = values(args);
+    let mut reference_args = args.to_vec();
+    reference_args.push("--f64");
+    let f64_values = values(&reference_args);
+    assert_eq!(f32_values.len(), want.len(), "{args:?}");
+    for ((a, b), w) in f32_values.iter().zip(&f64_values).zip(want) {
+        assert!((a - w).abs() <= 2e-5 * w.abs(), "{args:?} f32: {a} vs {w}");
+        assert!((b - w).abs() <= 1e-11 * w.abs(), "{args:?} f64: {b} vs {w}");
+    }
+}
+
+fn hable(x: f64) -> f64 {
+    (x * (0.15 * x + 0.05) + 0.004) / (x * (0.15 * x + 0.5) + 0.06) - 0.02 / 0.3
+}
+
+#[test]
+fn eval_agrees_with_closed_forms() {
+    let d = |x: f64, a: f64| a * a / (PI * (x * x * (a * a - 1.0) + 1.0).powi(2));
+    assert_close(&["eval", "d_ggx", "0.5", "0.25"], &[d(0.5, 0.25)]);
+    // 0.875 is exact in f32: near the peak, D's sensitivity to n·h would otherwise show the
+    // rounding of the input itself (at 0.999 and α = 0.01, 2.4e-5 relative).
+    assert_close(&["eval", "d_ggx", "0.875", "0.01"], &[d(0.875, 0.01)]);
+    let schlick = |f0: f64, c: f64| f0 + (1.0 - f0) * (1.0 - c).powi(5);
+    assert_close(
+        &["eval", "fresnel_schlick", "0.04,0.5,1", "0.3"],
+        &[schlick(0.04, 0.3), schlick(0.5, 0.3), schlick(1.0, 0.3)],
+    );
+    assert_close(&["eval", "uncharted2", "0.8"], &[hable(1.6) / hable(11.2)]);
+    assert_close(
+        &["eval", "srgb_to_linear", "0.5"],
+        &[((0.5f64 + 0.055) / 1.055).powf(2.4)],
+    );
+    assert_close(&["eval", "k_direct", "0.3"], &[1.3 * 1.3 / 8.0]);
+    assert_close(&["eval", "hammersley", "3", "8"], &[0.375, 0.75]);
+    let reinhard_ext = |x: f64, w: f64| x * (1.0 + x / (w * w)) / (1.0 + x);
+    assert_close(
+        &["eval", "reinhard_extended", "2", "4"],
+        &[reinhard_ext(2.0, 4.0)],
+    );
+}
+
+#[test]
+fn eval_prints_round_trip_digits() {
+    let out = refshade(&["eval", "diffuse_lambert", "1,1,1"]);
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(text, "0.318309873 0.318309873 0.318309873\n");
+    let out = refshade(&["eval", "diffuse_lambert", "1,1,1", "--f64"]);
+    assert_eq!(
+        String::from_utf8(out.stdout).unwrap(),
+        "0.31830988618379069 0.31830988618379069 0.31830988618379069\n"
+    );
+}
+
+#[test]
+fn eval_dfg_takes_model_and_samples_in_any_position() {
+    let a = values(&[
+        "eval",
+        "dfg",
+        "0.5",
+        "0.5",
+        "--model",
+        "height-correlated",
+        "--samples",
+        "256",
+    ]);
+    let b = values(&[
+        "eval",
+        "--samples=256",
+        "dfg",
+        "--model=height-correlated",
+        "0.5",
+        "0.5",
+    ]);
+    assert_eq!(a, b);
+    let schlick = values(&["eval", "dfg", "0.5", "0.5"]);
+    assert_ne!(a, schlick, "the model option changes the result");
+    assert_eq!(a.len(), 2);
+}
+
+#[test]
+fn negative_numbers_are_arguments_not_options() {
+    assert_eq!(
+        values(&["eval", "d_ggx", "-0.5", "0.25"]),
+        values(&["eval", "d_ggx", "0", "0.25"])
+    );
+    assert_eq!(
+        values(&["eval", "fresnel_schlick", "-1,0,2", "0.5"]).len(),
+        3
+    );
+}
+
+#[test]
+fn list_names_every_function_with_formula_and_source() {
+    let out = refshade(&["list"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for name in refshade::catalogue::names() {
+        assert!(text.contains(&format!("{name}(")), "{name}");
+    }
+    assert!(text.contains("source: Trowbridge-Reitz 1975"));
+    assert!(text.contains("--model schlick-ggx|height-correlated (default schlick-ggx)"));
+    let markdown = refshade(&["list", "--markdown"]);
+    assert_eq!(
+        String::from_utf8(markdown.stdout).unwrap(),
+        refshade::catalogue::markdown_table()
+    );
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_that_names_what_was_expected() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["eval", "nope", "1"],
+            "unknown function 'nope'; expected one of: d_ggx",
+        ),
+        (
+            &["eval", "d_ggx", "0.5"],
+            "d_ggx takes 2 arguments, got 1: expected d_ggx(n_dot_h, alpha)",
+        ),
+        (
+            &["eval", "d_ggx", "0.5", "0.2", "0.1"],
+            "takes 2 arguments, got 3",
+        ),
+        (
+            &["eval", "d_ggx", "abc", "0.2"],
+            "argument n_dot_h of d_ggx: expected a number, got 'abc'",
+        ),
+        (
+            &["eval", "fresnel_schlick", "1,2", "0.5"],
+            "argument f0 of fresnel_schlick: expected 3 numbers as x,y,z, got '1,2'",
+        ),
+        (
+            &["eval", "hammersley", "1.5", "8"],
+            "argument i of hammersley: expected an integer",
+        ),
+        (
+            &["eval", "hammersley", "-1", "8"],
+            "expected an integer in [0, 4294967295]",
+        ),
+        (
+            &["eval", "dfg", "0.5", "0.5", "--model", "ggx"],
+            "expected one of schlick-ggx, height-correlated, got 'ggx'",
+        ),
+        (
+            &["eval", "dfg", "0.5", "0.5", "--samples", "0"],
+            "expected an integer in [1, 16777216], got '0'",
+        ),
+        (
+            &["eval", "dfg", "0.5", "0.5", "--samples"],
+            "option --samples needs a value",
+        ),
+        (
+            &["eval", "d_ggx", "0.5", "0.5", "--model", "x"],
+            "d_ggx has no option --model",
+        ),
+        (&["eval"], "eval needs a function name"),
+        (&["frobnicate"], "unrecognized subcommand 'frobnicate'"),
+        (&["list", "--bogus"], "unexpected argument '--bogus'"),
+        (&[], "expected a command, eval or list"),
+    ];
+    for (args, expected) in cases {
+        let out = refshade(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(
+            stderr.lines().count(),
+            1,
+            "{args:?}: one line, got {stderr:?}"
+        );
+        assert!(
+            stderr.contains(expected),
+            "{args:?}: {stderr:?} should say {expected:?}"
+        );
+        assert!(!stderr.contains("panicked"), "{args:?}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+    }
+}
+
+#[test]
+fn hostile_numbers_do_not_panic() {
+    for word in ["nan", "inf", "-inf", "1e30", "-1e-3", "1.0000001"] {
+        for name in [
+            "d_ggx",
+            "lambda_ggx",
+            "v_smith_ggx_correlated",
+            "importance_sample_ggx",
+        ] {
+            let entry = refshade::catalogue::find(name).unwrap();
+            let mut args = vec!["eval", name];
+            for a in entry.positional() {
+                args.push(if a.shape == refshade::catalogue::Shape::Vec2 {
+                    "0.5,0.5"
+                } else {
+                    word
+                });
+            }
+            let out = refshade(&args);
+            assert!(
+                out.status.success(),
+                "{args:?}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+}
+
+#[test]
+fn help_and_version_exit_0() {
+    for args in [
+        &["--help"][..],
+        &["--version"],
+        &["eval", "--help"],
+        &["help"],
+    ] {
+        let out = refshade(args);
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(!out.stdout.is_empty());
+    }
+}

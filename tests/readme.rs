@@ -1,0 +1,36 @@
+//! README.md stays true: its catalogue table is the code's, and its quick start is exactly
+//! two commands, one that runs refshade and one that runs the tests.
+
+#[test]
+fn readme_catalogue_table_is_the_catalogue() {
+    let readme = include_str!("../README.md");
+    let start = readme
+        .find("<!-- catalogue:start -->\n")
+        .expect("start marker")
+        + "<!-- catalogue:start -->\n".len();
+    let end = readme.find("<!-- catalogue:end -->").expect("end marker");
+    assert_eq!(
+        &readme[start..end],
+        refshade::catalogue::markdown_table(),
+        "README.md's table is stale: regenerate it with `cargo run --release -- list --markdown`"
+    );
+}
+
+#[test]
+fn readme_quick_start_is_two_commands() {
+    let readme = include_str!("../README.md");
+    let section = readme
+        .split("## Quick start")
+        .nth(1)
+        .expect("a Quick start section");
+    let block = section
+        .split("```sh\n")
+        .nth(1)
+        .and_then(|b| b.split("```").next())
+        .expect("a sh block");
+    let commands: Vec<&str> = block.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(
+        commands,
+        ["cargo run --release -- eval d_ggx 0.5 0.25", "cargo test"]
+    );
+}

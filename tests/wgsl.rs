@@ -1,0 +1,152 @@
+//! The WGSL twins: every module parses and validates with naga, alone and composed; the
+//! catalogue, the Rust functions and the WGSL functions name the same set, with the same
+//! argument order and types; and the README's WGSL example compiles against the library.
+
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+use refshade::catalogue::{Shape, CATALOGUE};
+use refshade::wgsl::{self, Module};
+
+fn validate(label: &str, source: &str) -> naga::Module {
+    let module = naga::front::wgsl::parse_str(source)
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(source)));
+    Validator::new(ValidationFlags::all(), Capabilities::all())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{label}: {}", e.emit_to_string(source)));
+    module
+}
+
+fn wgsl_type(module: &naga::Module, ty: naga::Handle<naga::Type>) -> String {
+    use naga::{ScalarKind, TypeInner, VectorSize};
+    let scalar = |s: naga::Scalar| match (s.kind, s.width) {
+        (ScalarKind::Float, 4) => "f32",
+        (ScalarKind::Uint, 4) => "u32",
+        _ => "other",
+    };
+    match module.types[ty].inner {
+        TypeInner::Scalar(s) => scalar(s).to_string(),
+        TypeInner::Vector { size, scalar: s } => {
+            let n = match size {
+                VectorSize::Bi => 2,
+                VectorSize::Tri => 3,
+                VectorSize::Quad => 4,
+            };
+            format!("vec{n}<{}>", scalar(s))
+        }
+        ref other => format!("{other:?}"),
+    }
+}
+
+#[test]
+fn every_module_validates_alone_with_its_dependencies_and_all_together() {
+    for m in Module::ALL {
+        if m.dependencies().is_empty() {
+            validate(m.name(), m.source());
+        }
+        validate(m.name(), &wgsl::compose(&[m]));
+    }
+    validate("all", &wgsl::all());
+    // Composition is idempotent and order-free: each module once, in dependency order.
+    assert_eq!(
+        wgsl::compose(&[Module::Ibl, Module::Brdf, Module::Ibl]),
+        wgsl::compose(&[Module::Ibl])
+    );
+    assert_eq!(wgsl::compose(&Module::ALL), wgsl::all());
+}
+
+#[test]
+fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
+    let module = validate("all", &wgsl::all());
+    let mut public: Vec<String> = Vec::new();
+    for (_, f) in module.functions.iter() {
+        let name = f.name.clone().unwrap_or_default();
+        if name.starts_with("refshade_") {
+            continue; // a private helper
+        }
+        let args: Vec<String> = f
+            .arguments
+            .iter()
+            .map(|a| wgsl_type(&module, a.ty))
+            .collect();
+        let result = f
+            .result
+            .as_ref()
+            .map(|r| wgsl_type(&module, r.ty))
+            .unwrap_or_default();
+        let Some(entry) = CATALOGUE.iter().find(|e| e.name == name) else {
+            panic!("WGSL function {name} has no catalogue entry (prefix private helpers with refshade_)");
+        };
+        let want: Vec<&str> = entry.args.iter().map(|a| a.shape.wgsl()).collect();
+        assert_eq!(args, want, "{name}: argument types");
+        assert_eq!(result, entry.output.wgsl(), "{name}: result type");
+        let names: Vec<String> = f
+            .arguments
+            .iter()
+            .map(|a| a.name.clone().unwrap_or_default())
+            .collect();
+        let want_names: Vec<&str> = entry.args.iter().map(|a| a.name).collect();
+        assert_eq!(names, want_names, "{name}: argument names");
+        public.push(name);
+    }
+    for entry in CATALOGUE {
+        assert!(
+            public.iter().any(|n| n == entry.name),
+            "catalogue entry {} has no WGSL twin",
+            entry.name
+        );
+        assert!(
+            entry
+                .module
+                .source()
+                .contains(&format!("\nfn {}(", entry.name)),
+            "{} is not in shaders/{}.wgsl",
+            entry.name,
+            entry.module.name()
+        );
+    }
+}
+
+#[test]
+fn catalogue_and_rust_modules_name_the_same_functions() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for m in Module::ALL {
+        let rust = std::fs::read_to_string(format!("{root}/src/{}.rs", m.name())).unwrap();
+        let public: Vec<&str> = rust
+            .lines()
+            .filter_map(|l| l.strip_prefix("pub fn "))
+            .map(|l| l.split(['<', '(']).next().unwrap())
+            .collect();
+        let listed: Vec<&str> = CATALOGUE
+            .iter()
+            .filter(|e| e.module == m)
+            .map(|e| e.name)
+            .collect();
+        assert_eq!(
+            public,
+            listed,
+            "src/{}.rs and the catalogue, in order",
+            m.name()
+        );
+    }
+}
+
+#[test]
+fn shapes_spell_their_wgsl_types() {
+    assert_eq!(Shape::Scalar.wgsl(), "f32");
+    assert_eq!(Shape::Uint.wgsl(), "u32");
+    assert_eq!(Shape::Vec2.wgsl(), "vec2<f32>");
+    assert_eq!(Shape::Vec3.wgsl(), "vec3<f32>");
+}
+
+#[test]
+fn readme_wgsl_example_compiles_against_the_library() {
+    let readme = include_str!("../README.md");
+    let blocks: Vec<&str> = readme
+        .split("```wgsl\n")
+        .skip(1)
+        .map(|b| b.split("```").next().unwrap())
+        .collect();
+    assert!(!blocks.is_empty(), "README.md has a ```wgsl example");
+    for block in blocks {
+        validate("README example", &format!("{}\n{block}", wgsl::all()));
+    }
+}
