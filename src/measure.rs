@@ -103,3 +103,33 @@ pub fn cpu_f32(entry: &Entry, batch: &Batch) -> Result<Stats, InputError> {
     }
     Ok(stats)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ulp_is_the_spacing_of_f32() {
+        assert_eq!(ulp_f32(1.0), f32::EPSILON as f64);
+        assert_eq!(ulp_f32(1.5), f32::EPSILON as f64);
+        assert_eq!(ulp_f32(0.75), f32::EPSILON as f64 / 2.0);
+        assert_eq!(ulp_f32(-3.0), 2.0 * f32::EPSILON as f64);
+        assert_eq!(ulp_f32(0.0), 2f64.powi(-149));
+        let next = f32::from_bits(1.0f32.to_bits() + 1) as f64;
+        assert_eq!(error_of(next, 1.0).0, 1.0);
+        assert_eq!(error_of(f64::NAN, f64::NAN), (0.0, 0.0, 0.0));
+        assert!(error_of(f64::INFINITY, 1.0).0.is_infinite());
+    }
+
+    #[test]
+    fn stats_count_rows_outside_the_tolerance() {
+        let tol = Tolerance::new(2.0, 1e-9);
+        let mut s = Stats::default();
+        s.add(0, &[1.0 + 2.0 * f32::EPSILON as f64], &[1.0], &tol);
+        assert!(s.pass());
+        s.add(1, &[1.0 + 3.0 * f32::EPSILON as f64], &[1.0], &tol);
+        s.add(2, &[1e-10], &[0.0], &tol);
+        assert_eq!((s.failures, s.worst_row, s.count), (1, Some(1), 3));
+        assert_eq!(s.max_ulp_beyond_abs, 3.0);
+    }
+}

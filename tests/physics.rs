@@ -187,6 +187,35 @@ proptest! {
 }
 
 #[test]
+fn metallic_roughness_brdf_conserves_energy_on_a_sweep_through_its_worst_cases() {
+    // The random cases above, plus a deterministic sweep through grazing n·v, low roughness
+    // and dielectrics, where the seed model comes closest to 1.
+    for n_dot_v in [0.02, 0.1, 0.175, 0.3, 0.5, 0.8, 1.0] {
+        for r in [0.0f64, 0.1, 0.3, 0.6, 1.0] {
+            for metallic in [0.0, 0.25, 1.0] {
+                let albedo = common::directional_albedo(n_dot_v, (r * r).max(0.045 * 0.045), |c| {
+                    let base = DVec3::splat(MAX_CONSERVING_BASE_COLOUR);
+                    brdf_metallic_roughness::<f64>(
+                        base,
+                        metallic,
+                        Roughness(r),
+                        c.n_dot_v,
+                        c.n_dot_l,
+                        c.n_dot_h,
+                        c.v_dot_h,
+                    )
+                    .x
+                });
+                assert!(
+                    albedo <= 1.0 + QUADRATURE_TOLERANCE,
+                    "n·v {n_dot_v} r {r} metallic {metallic}: {albedo}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn seed_model_overshoots_for_white_dielectrics_near_grazing() {
     // A known property of SPEC.md's model, pinned so that a change to it is noticed: the
     // worst case over n·v and r is n·v ≈ 0.175 at the smallest roughness.
