@@ -152,7 +152,8 @@ fn brdf_metallic_roughness(albedo: vec3<f32>, metallic: f32, roughness: f32, n_d
     let base = saturate(albedo);
     let m = saturate(metallic);
     let dielectric = 0.04;
-    let f0 = vec3<f32>(dielectric) + (base - vec3<f32>(dielectric)) * m;
+    // mix(0.04, albedo, metallic) as two non-negative terms: no cancellation for dark metals.
+    let f0 = vec3<f32>(dielectric * (1.0 - m)) + base * m;
     let c = saturate(v_dot_h);
     let f = fresnel_schlick(f0, c);
     // kd = (1 - F)(1 - metallic) with 1 - F = (1 - f0)(1 - (1 - c)^5) and

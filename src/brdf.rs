@@ -252,7 +252,9 @@ pub fn brdf_metallic_roughness<T: Real>(
     let albedo = albedo.saturate();
     let metallic = metallic.saturate();
     let dielectric = T::lit(0.04);
-    let f0 = T::Vec3::splat(dielectric) + (albedo - T::Vec3::splat(dielectric)) * metallic;
+    // mix(0.04, albedo, metallic) as two non-negative terms: 0.04 + (albedo − 0.04) m would
+    // cancel for dark metals.
+    let f0 = T::Vec3::splat(dielectric * (T::ONE - metallic)) + albedo * metallic;
     let c = v_dot_h.saturate();
     let f = fresnel_schlick(f0, c);
     // kd = (1 − F)(1 − metallic), with 1 − F = (1 − f0)(1 − (1 − c)⁵) and

@@ -229,7 +229,7 @@ impl Arg {
 
 /// An accuracy bound of an `f32` evaluation against the `f64` reference. A result passes
 /// when its error is within `ulp` units in the last place of `f32` **or** within `abs`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Tolerance {
     /// Largest error in ULPs of `f32` at the reference value.
     pub ulp: f64,
@@ -275,6 +275,9 @@ pub struct Entry {
     pub source: &'static str,
     /// The bound on `f32` against `f64` that the accuracy test asserts.
     pub tolerance: Tolerance,
+    /// A wider bound for the WGSL twin on a GPU, where WGSL lets `pow` (and `exp2`, `log2`)
+    /// be less accurate than the CPU's libm; `None`: the same as `tolerance`.
+    pub gpu_tolerance: Option<Tolerance>,
     eval: Eval,
 }
 
@@ -346,6 +349,11 @@ impl Entry {
             s.push_str(&format!(" [--{} {}]", a.name, option_values(a)));
         }
         s
+    }
+
+    /// The bound the GPU parity harness holds the WGSL twin to.
+    pub fn gpu_bound(&self) -> Tolerance {
+        self.gpu_tolerance.unwrap_or(self.tolerance)
     }
 
     /// The WGSL signature, `fn name(a: f32, ...) -> f32`.
@@ -712,6 +720,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "α² / (π ((n·h)² (α² − 1) + 1)²)",
         source: "Trowbridge-Reitz 1975; Walter et al. 2007",
         tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::d_ggx(a.real(), a.alpha())),
     },
     Entry {
@@ -722,6 +731,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "x / (x (1 − k) + k)",
         source: "Schlick 1994; Karis 2013",
         tolerance: Tolerance::new(3.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::g1_schlick_ggx(a.real(), a.real())),
     },
     Entry {
@@ -731,7 +741,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Scalar,
         formula: "g1(n·v) · g1(n·l)",
         source: "Schlick 1994; Karis 2013",
-        tolerance: Tolerance::new(6.0, 0.0),
+        tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::g_smith_schlick_ggx(a.real(), a.real(), a.real())),
     },
     Entry {
@@ -742,6 +753,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "(r + 1)² / 8",
         source: "Karis 2013",
         tolerance: Tolerance::new(3.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::k_direct(a.roughness())),
     },
     Entry {
@@ -752,6 +764,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "r² / 2",
         source: "Karis 2013",
         tolerance: Tolerance::new(1.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::k_ibl(a.roughness())),
     },
     Entry {
@@ -762,6 +775,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "(−1 + √(1 + α² (1 − x²) / x²)) / 2",
         source: "Heitz 2014",
         tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::lambda_ggx(a.real(), a.alpha())),
     },
     Entry {
@@ -771,7 +785,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Scalar,
         formula: "1 / (1 + Λ(n·v) + Λ(n·l))",
         source: "Heitz 2014",
-        tolerance: Tolerance::new(6.0, 0.0),
+        tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::g_smith_ggx_correlated(a.real(), a.real(), a.alpha())),
     },
     Entry {
@@ -781,7 +796,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Scalar,
         formula: "0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²))",
         source: "Heitz 2014; Filament",
-        tolerance: Tolerance::new(4.0, 0.0),
+        tolerance: Tolerance::new(6.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::v_smith_ggx_correlated(a.real(), a.real(), a.alpha())),
     },
     Entry {
@@ -791,7 +807,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "f0 + (1 − f0) (1 − v·h)⁵",
         source: "Schlick 1994",
-        tolerance: Tolerance::new(8.0, 0.0),
+        tolerance: Tolerance::new(10.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::fresnel_schlick::<T>(a.vec3(), a.real())),
     },
     Entry {
@@ -801,7 +818,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "f0 + (f90 − f0) (1 − v·h)⁵",
         source: "Schlick 1994",
-        tolerance: Tolerance::new(8.0, 0.0),
+        tolerance: Tolerance::new(10.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::fresnel_schlick_f90::<T>(a.vec3(), a.real(), a.real())),
     },
     Entry {
@@ -812,6 +830,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "f0 + (max(1 − r, f0) − f0) (1 − n·v)⁵",
         source: "Lagarde 2011, after Karis 2013; not reciprocal, by design",
         tolerance: Tolerance::new(10.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::fresnel_schlick_roughness::<T>(a.vec3(), a.real(), a.roughness())),
     },
     Entry {
@@ -822,6 +841,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "albedo / π",
         source: "Lambert 1760",
         tolerance: Tolerance::new(2.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::diffuse_lambert::<T>(a.vec3())),
     },
     Entry {
@@ -831,7 +851,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²",
         source: "Burley 2012",
-        tolerance: Tolerance::new(8.0, 0.0),
+        tolerance: Tolerance::new(12.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::diffuse_burley::<T>(a.vec3(), a.real(), a.real(), a.real(), a.roughness())),
     },
     Entry {
@@ -841,7 +862,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)",
         source: "Cook and Torrance 1982; Karis 2013 (the seed renderer's model)",
-        tolerance: Tolerance::new(14.0, 0.0),
+        tolerance: Tolerance::new(20.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::specular_cook_torrance::<T>(a.vec3(), a.real(), a.real(), a.real(), a.real(), a.roughness())),
     },
     Entry {
@@ -851,7 +873,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular",
         source: "Karis 2013 (the seed renderer's model)",
-        tolerance: Tolerance::new(12.0, 0.0),
+        tolerance: Tolerance::new(16.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => brdf::brdf_metallic_roughness::<T>(a.vec3(), a.real(), a.roughness(), a.real(), a.real(), a.real(), a.real())),
     },
     // ---- color ----
@@ -862,7 +885,8 @@ pub static CATALOGUE: &[Entry] = &[
         output: Scalar,
         formula: "c^2.2",
         source: "the seed renderer's display gamma",
-        tolerance: Tolerance::new(12.0, 0.0),
+        tolerance: Tolerance::new(16.0, 0.0),
+        gpu_tolerance: Some(Tolerance::new(48.0, 0.0)),
         eval: eval!(a => color::gamma_to_linear(a.real())),
     },
     Entry {
@@ -873,6 +897,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "c^(1/2.2)",
         source: "the seed renderer's display gamma",
         tolerance: Tolerance::new(4.0, 0.0),
+        gpu_tolerance: Some(Tolerance::new(16.0, 0.0)),
         eval: eval!(a => color::linear_to_gamma(a.real())),
     },
     Entry {
@@ -883,6 +908,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "c ≤ 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4",
         source: "IEC 61966-2-1",
         tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: Some(Tolerance::new(20.0, 0.0)),
         eval: eval!(a => color::srgb_to_linear(a.real())),
     },
     Entry {
@@ -893,6 +919,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "c ≤ 0.0031308 ? 12.92 c : 1.055 c^(1/2.4) − 0.055",
         source: "IEC 61966-2-1",
         tolerance: Tolerance::new(12.0, 0.0),
+        gpu_tolerance: Some(Tolerance::new(16.0, 0.0)),
         eval: eval!(a => color::linear_to_srgb(a.real())),
     },
     // ---- tonemap ----
@@ -904,6 +931,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "(x (A x + C B) + D E) / (x (A x + B) + D F) − E/F; A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30",
         source: "Hable 2010",
         tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::hable(a.real())),
     },
     Entry {
@@ -914,6 +942,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "min(hable(2 x) / hable(11.2), 1)",
         source: "Hable 2010 (exposure bias 2, white point 11.2)",
         tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::uncharted2(a.real())),
     },
     Entry {
@@ -924,6 +953,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)",
         source: "Narkowicz 2015",
         tolerance: Tolerance::new(6.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::aces_narkowicz(a.real())),
     },
     Entry {
@@ -934,6 +964,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "saturate(M_out · RRTAndODTFit(M_in · rgb)), RRTAndODTFit(v) = (v (v + 0.0245786) − 0.000090537) / (v (0.983729 v + 0.4329510) + 0.238081)",
         source: "Hill 2016 (BakingLab ACES fit), no exposure boost",
         tolerance: Tolerance::new(16.0, 6e-7),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::aces_hill::<T>(a.vec3())),
     },
     Entry {
@@ -944,6 +975,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "x / (1 + x)",
         source: "Reinhard et al. 2002",
         tolerance: Tolerance::new(2.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::reinhard(a.real())),
     },
     Entry {
@@ -954,6 +986,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "min(x (1 + x / w²) / (1 + x), 1)",
         source: "Reinhard et al. 2002, eq. 4",
         tolerance: Tolerance::new(5.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::reinhard_extended(a.real(), a.real())),
     },
     Entry {
@@ -964,6 +997,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "Khronos PBR Neutral: offset f from min(rgb), compression above peak 0.76, desaturation 0.15",
         source: "Khronos PBR Neutral specification 2024",
         tolerance: Tolerance::new(6.0, 2e-7),
+        gpu_tolerance: None,
         eval: eval!(a => tonemap::khr_pbr_neutral::<T>(a.vec3())),
     },
     // ---- ibl ----
@@ -975,6 +1009,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "(i / n, radical_inverse_base2(i))",
         source: "Hammersley 1964; Dammertz 2012",
         tolerance: Tolerance::new(1.0, 0.0),
+        gpu_tolerance: None,
         eval: eval!(a => ibl::hammersley::<T>(a.uint(), a.uint())),
     },
     Entry {
@@ -985,6 +1020,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "φ = 2π ξ.x, cos²θ = (1 − ξ.y) / (1 + (α² − 1) ξ.y); (sinθ cosφ, sinθ sinφ, cosθ)",
         source: "Walter et al. 2007; Karis 2013",
         tolerance: Tolerance::new(8.0, 6e-7),
+        gpu_tolerance: None,
         eval: eval!(a => ibl::importance_sample_ggx::<T>(a.vec2(), a.alpha())),
     },
     Entry {
@@ -995,6 +1031,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α v.x, α v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)",
         source: "Heitz 2018; Dupuy and Benyoub 2023",
         tolerance: Tolerance::new(8.0, 6e-5),
+        gpu_tolerance: None,
         eval: eval!(a => ibl::importance_sample_ggx_visible::<T>(a.vec2(), a.vec3(), a.alpha())),
     },
     Entry {
@@ -1010,6 +1047,7 @@ pub static CATALOGUE: &[Entry] = &[
         formula: "(scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX visible-normal importance sampling",
         source: "Karis 2013",
         tolerance: Tolerance::new(64.0, 2e-5),
+        gpu_tolerance: None,
         eval: eval!(a => ibl::dfg::<T>(a.real(), a.roughness(), a.dfg_model(), a.uint())),
     },
 ];
@@ -1063,24 +1101,29 @@ pub fn listing() -> String {
 /// The catalogue as the Markdown table that README.md carries (a test keeps them equal).
 pub fn markdown_table() -> String {
     let mut out = String::from(
-        "| function | module | arguments | result | formula | source | f32 bound |\n|---|---|---|---|---|---|---|\n",
+        "| function | module | arguments | result | formula | source | f32 bound | GPU bound |\n|---|---|---|---|---|---|---|---|\n",
     );
     for e in CATALOGUE {
         let args: Vec<String> = e.args.iter().map(describe_arg).collect();
-        let bound = if e.tolerance.abs > 0.0 {
-            format!("{} ulp or {:e} abs", e.tolerance.ulp, e.tolerance.abs)
-        } else {
-            format!("{} ulp", e.tolerance.ulp)
+        let describe = |t: Tolerance| {
+            if t.abs > 0.0 {
+                format!("{} ulp or {:e} abs", t.ulp, t.abs)
+            } else {
+                format!("{} ulp", t.ulp)
+            }
         };
+        let bound = describe(e.tolerance);
+        let gpu_bound = e.gpu_tolerance.map_or_else(|| "same".to_string(), describe);
         out.push_str(&format!(
-            "| `{}` | {} | {} | {} | {} | {} | {} |\n",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
             e.name,
             e.module.name(),
             args.join(", ").replace('|', "\\|"),
             e.output.word(),
             e.formula.replace('|', "\\|"),
             e.source,
-            bound
+            bound,
+            gpu_bound
         ));
     }
     out

@@ -4,14 +4,14 @@
 //! Every real is exactly representable in `f32`, so that the `f32` evaluation and the `f64`
 //! reference see the same number and the measured error is the function's alone.
 
-use crate::catalogue::{Domain, Entry, Shape};
+use crate::catalogue::{Arg, Domain, Shape};
 
 /// A batch of calls of one function, flattened row by row.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Batch {
-    /// `len × entry.real_slots()` reals.
+    /// `len × real_slots` reals.
     pub reals: Vec<f64>,
-    /// `len × entry.uint_slots()` integers.
+    /// `len × uint_slots` integers.
     pub uints: Vec<u32>,
     /// Reals per row.
     pub real_slots: usize,
@@ -20,13 +20,19 @@ pub struct Batch {
 }
 
 impl Batch {
-    /// An empty batch for `entry`.
-    pub fn new(entry: &Entry) -> Batch {
+    /// An empty batch for a function of these arguments.
+    pub fn new(args: &[Arg]) -> Batch {
+        let real_slots = args
+            .iter()
+            .filter(|a| a.shape != Shape::Uint)
+            .map(|a| a.shape.len())
+            .sum();
+        let uint_slots = args.iter().filter(|a| a.shape == Shape::Uint).count();
         Batch {
             reals: Vec::new(),
             uints: Vec::new(),
-            real_slots: entry.real_slots(),
-            uint_slots: entry.uint_slots(),
+            real_slots,
+            uint_slots,
         }
     }
 
@@ -53,9 +59,9 @@ impl Batch {
 
     /// Appends one row of slot values (`f64`s, integers among them as whole numbers);
     /// reals are rounded to `f32`, integers saturate to the `u32` range.
-    fn push_slots(&mut self, entry: &Entry, slots: &[f64]) {
+    fn push_slots(&mut self, args: &[Arg], slots: &[f64]) {
         let mut slot = slots.iter();
-        for arg in entry.args {
+        for arg in args {
             for _ in 0..arg.shape.len() {
                 let v = *slot.next().expect("one value per slot");
                 if arg.shape == Shape::Uint {
@@ -71,7 +77,7 @@ impl Batch {
         }
     }
 
-    /// Appends all rows of `other` (a batch of the same entry).
+    /// Appends all rows of `other` (a batch of the same arguments).
     pub fn extend(&mut self, other: &Batch) {
         self.reals.extend_from_slice(&other.reals);
         self.uints.extend_from_slice(&other.uints);
@@ -109,11 +115,9 @@ impl SplitMix64 {
     }
 }
 
-/// The slots of `entry`, each with its domain, and the argument's default for options.
-fn slot_domains(entry: &Entry) -> Vec<(Domain, Option<u32>)> {
-    entry
-        .args
-        .iter()
+/// The slots of the arguments, each with its domain, and the argument's default for options.
+fn slot_domains(args: &[Arg]) -> Vec<(Domain, Option<u32>)> {
+    args.iter()
         .flat_map(|a| std::iter::repeat_n((a.domain, a.default), a.shape.len()))
         .collect()
 }
@@ -167,8 +171,8 @@ fn cartesian(axes: &[Vec<f64>], mut emit: impl FnMut(&[f64])) {
 /// A dense grid over the domain of every slot, of about `budget` points: the continuous
 /// slots share the budget evenly (at least 2 values each), choices take every value, and a
 /// sample count with a default keeps it.
-pub fn grid(entry: &Entry, budget: usize) -> Batch {
-    let slots = slot_domains(entry);
+pub fn grid(args: &[Arg], budget: usize) -> Batch {
+    let slots = slot_domains(args);
     let fixed = |d: Domain, default: Option<u32>| {
         matches!(d, Domain::Choice(_)) || (d == Domain::SampleCount && default.is_some())
     };
@@ -187,31 +191,29 @@ pub fn grid(entry: &Entry, budget: usize) -> Batch {
             .max(2.0) as usize
     };
     let axes: Vec<Vec<f64>> = slots.iter().map(|(d, o)| grid_axis(*d, *o, k)).collect();
-    let mut batch = Batch::new(entry);
-    cartesian(&axes, |row| batch.push_slots(entry, row));
+    let mut batch = Batch::new(args);
+    cartesian(&axes, |row| batch.push_slots(args, row));
     batch
 }
 
 /// Every combination of the arguments' in-domain edge cases (SPEC.md's table, within the
 /// domain); a vector argument takes each edge value in all its components.
-pub fn edges(entry: &Entry) -> Batch {
-    let per_arg: Vec<Vec<f64>> = entry
-        .args
+pub fn edges(args: &[Arg]) -> Batch {
+    let per_arg: Vec<Vec<f64>> = args
         .iter()
         .map(|a| match (a.domain, a.default) {
             (Domain::SampleCount, Some(d)) => vec![d as f64],
             (d, _) => d.edges().to_vec(),
         })
         .collect();
-    let mut batch = Batch::new(entry);
+    let mut batch = Batch::new(args);
     cartesian(&per_arg, |values| {
-        let slots: Vec<f64> = entry
-            .args
+        let slots: Vec<f64> = args
             .iter()
             .zip(values)
             .flat_map(|(a, v)| std::iter::repeat_n(*v, a.shape.len()))
             .collect();
-        batch.push_slots(entry, &slots);
+        batch.push_slots(args, &slots);
     });
     batch
 }
@@ -231,16 +233,16 @@ fn random_in(domain: Domain, default: Option<u32>, rng: &mut SplitMix64) -> f64 
 }
 
 /// `count` seeded random points inside the domain of every slot.
-pub fn random(entry: &Entry, seed: u64, count: usize) -> Batch {
-    let slots = slot_domains(entry);
+pub fn random(args: &[Arg], seed: u64, count: usize) -> Batch {
+    let slots = slot_domains(args);
     let mut rng = SplitMix64::new(seed);
-    let mut batch = Batch::new(entry);
+    let mut batch = Batch::new(args);
     let mut row = vec![0.0; slots.len()];
     for _ in 0..count {
         for (value, (d, o)) in row.iter_mut().zip(&slots) {
             *value = random_in(*d, *o, &mut rng);
         }
-        batch.push_slots(entry, &row);
+        batch.push_slots(args, &row);
     }
     batch
 }
@@ -248,8 +250,8 @@ pub fn random(entry: &Entry, seed: u64, count: usize) -> Batch {
 /// The hostile table: each slot in turn takes every hostile value of its domain while the
 /// others sit at in-domain edges, then `count` seeded rows drawn from the hostile values of
 /// every slot at once. Sample counts stay at most 4096 so that a row stays cheap.
-pub fn hostile(entry: &Entry, seed: u64, count: usize) -> Batch {
-    let slots = slot_domains(entry);
+pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
+    let slots = slot_domains(args);
     let pool = |d: Domain| -> Vec<f64> {
         let mut v: Vec<f64> = d.hostile().iter().chain(d.edges()).copied().collect();
         if d == Domain::SampleCount {
@@ -257,7 +259,7 @@ pub fn hostile(entry: &Entry, seed: u64, count: usize) -> Batch {
         }
         v
     };
-    let mut batch = Batch::new(entry);
+    let mut batch = Batch::new(args);
     let bases: Vec<Vec<f64>> = (0..3)
         .map(|b| {
             slots
@@ -274,7 +276,7 @@ pub fn hostile(entry: &Entry, seed: u64, count: usize) -> Batch {
             for v in pool(*d) {
                 let mut row = base.clone();
                 row[s] = v;
-                batch.push_slots(entry, &row);
+                batch.push_slots(args, &row);
             }
         }
     }
@@ -287,7 +289,7 @@ pub fn hostile(entry: &Entry, seed: u64, count: usize) -> Batch {
                 p[rng.below(p.len())]
             })
             .collect();
-        batch.push_slots(entry, &row);
+        batch.push_slots(args, &row);
     }
     batch
 }

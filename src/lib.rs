@@ -4,6 +4,8 @@
 pub mod brdf;
 pub mod catalogue;
 pub mod color;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod ibl;
 pub mod inputs;
 pub mod measure;

@@ -14,9 +14,9 @@ fn f32_is_within_each_catalogue_bound() {
         "function", "inputs", "max ulp", "ulp>abs", "max abs", "max rel"
     );
     for entry in CATALOGUE {
-        let mut batch = inputs::grid(entry, 20_000);
-        batch.extend(&inputs::edges(entry));
-        batch.extend(&inputs::random(entry, SEED, 20_000));
+        let mut batch = inputs::grid(entry.args, 20_000);
+        batch.extend(&inputs::edges(entry.args));
+        batch.extend(&inputs::random(entry.args, SEED, 20_000));
         let stats = measure::cpu_f32(entry, &batch).expect("batch rows match the entry");
         println!(
             "{:<26} {:>7} {:>10.2} {:>10.2} {:>10.3e} {:>10.3e}  {} ulp / {:e}",

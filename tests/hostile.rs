@@ -6,7 +6,7 @@ use refshade::inputs;
 
 fn check<T: Precision>(failures: &mut Vec<String>) {
     for entry in CATALOGUE {
-        let batch = inputs::hostile(entry, 0xBAD_1A9u64, 4000);
+        let batch = inputs::hostile(entry.args, 0xBAD_1A9u64, 4000);
         for i in 0..batch.len() {
             let (reals, uints) = batch.row(i);
             let values: Vec<T> = reals.iter().map(|x| T::lit(*x)).collect();

@@ -200,8 +200,8 @@ fn every_function_matches_its_independent_reference() {
             failures.push(format!("{}: no independent reference", entry.name));
             continue;
         };
-        let mut batch = inputs::random(entry, 0x0DDBA11, 400);
-        batch.extend(&inputs::grid(entry, 600));
+        let mut batch = inputs::random(entry.args, 0x0DDBA11, 400);
+        batch.extend(&inputs::grid(entry.args, 600));
         let (mut worst64, mut worst32) = (0.0f64, 0.0f64);
         for i in 0..batch.len() {
             let (reals, uints) = batch.row(i);

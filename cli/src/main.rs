@@ -4,6 +4,8 @@
 
 use std::process::ExitCode;
 
+mod check;
+
 use clap::{Parser, Subcommand};
 use refshade::catalogue::{self, Entry, InputError, Precision};
 
@@ -30,6 +32,12 @@ enum Command {
         #[arg(num_args = 0.., allow_hyphen_values = true, trailing_var_arg = true, value_name = "NAME ARG")]
         words: Vec<String>,
     },
+    /// Run every catalogue function's WGSL twin on a GPU adapter and measure it, and the CPU
+    /// f32 evaluation, against the f64 reference.
+    ///
+    /// Exit status 0 when every function passes, 1 when any fails, 3 when `--require-gpu` is
+    /// given and no adapter exists.
+    Check(check::CheckArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
         /// Print the catalogue as README.md's Markdown table instead.
@@ -39,7 +47,7 @@ enum Command {
 }
 
 /// A failure that ends the command: exit status 2 and this one-line message.
-struct Usage(String);
+pub(crate) struct Usage(pub(crate) String);
 
 impl From<InputError> for Usage {
     fn from(e: InputError) -> Self {
@@ -78,6 +86,7 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Eval { words } => eval(&words),
+        Command::Check(args) => return check::run(&args),
         Command::List { markdown } => {
             print!(
                 "{}",
