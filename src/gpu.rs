@@ -21,6 +21,9 @@ use crate::wgsl;
 /// Rows per dispatch: 2¹⁸ rows are 4096 workgroups of 64, within every adapter's limits.
 pub const CHUNK_ROWS: usize = 1 << 18;
 
+/// Rows the literal wrapper spells out; each is a call inlined into one shader.
+const LITERAL_ROWS: usize = 64;
+
 /// Width of the fragment-stage target; rows fill it line by line.
 const FRAGMENT_WIDTH: u32 = 1024;
 
@@ -712,7 +715,7 @@ impl Gpu {
         Ok(())
     }
 
-    /// Runs the literal wrapper on the finite rows of `batch` (at most 256 of them, to keep
+    /// Runs the literal wrapper on the finite rows of `batch` (at most [`LITERAL_ROWS`] of them, to keep
     /// the shader small); returns the rows kept and their results.
     pub fn run_literal(
         &self,
@@ -726,8 +729,8 @@ impl Gpu {
             uint_slots: batch.uint_slots,
             ..Batch::default()
         };
-        let step = (batch.len() / 256).max(1);
-        let picked: Vec<usize> = (0..batch.len()).step_by(step).take(256).collect();
+        let step = (batch.len() / LITERAL_ROWS).max(1);
+        let picked: Vec<usize> = (0..batch.len()).step_by(step).take(LITERAL_ROWS).collect();
         for &i in &picked {
             let (r, u) = batch.row(i);
             small.reals.extend_from_slice(r);
@@ -1014,22 +1017,48 @@ impl Gpu {
     }
 }
 
-/// The `f64` reference (flattened) and the CPU `f32` results of `entry` on every row.
+/// The `f64` reference (flattened) and the CPU `f32` results of `entry` on every row,
+/// computed on every available core.
 pub fn cpu_results(entry: &Entry, batch: &Batch) -> (Vec<f64>, Vec<f32>) {
     let os = entry.output.len();
-    let mut reference = Vec::with_capacity(batch.len() * os);
-    let mut cpu = Vec::with_capacity(batch.len() * os);
-    let mut reals32 = Vec::new();
-    for i in 0..batch.len() {
-        let (r, u) = batch.row(i);
-        reals32.clear();
-        reals32.extend(r.iter().map(|x| *x as f32));
-        let want = entry.eval_slices::<f64>(r, u).expect("rows fit the entry");
-        let got = entry
-            .eval_slices::<f32>(&reals32, u)
-            .expect("rows fit the entry");
-        reference.extend_from_slice(&want[..os]);
-        cpu.extend_from_slice(&got[..os]);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let per_thread = batch.len().div_ceil(threads).max(1);
+    let parts: Vec<(Vec<f64>, Vec<f32>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..batch.len())
+            .step_by(per_thread)
+            .map(|first| {
+                scope.spawn(move || {
+                    let rows = first..batch.len().min(first + per_thread);
+                    let mut reference = Vec::with_capacity(rows.len() * os);
+                    let mut cpu = Vec::with_capacity(rows.len() * os);
+                    let mut reals32 = Vec::new();
+                    for i in rows {
+                        let (r, u) = batch.row(i);
+                        reals32.clear();
+                        reals32.extend(r.iter().map(|x| *x as f32));
+                        let want = entry.eval_slices::<f64>(r, u).expect("rows fit the entry");
+                        let got = entry
+                            .eval_slices::<f32>(&reals32, u)
+                            .expect("rows fit the entry");
+                        reference.extend_from_slice(&want[..os]);
+                        cpu.extend_from_slice(&got[..os]);
+                    }
+                    (reference, cpu)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a reference thread panicked"))
+            .collect()
+    });
+    let (mut reference, mut cpu) = (
+        Vec::with_capacity(batch.len() * os),
+        Vec::with_capacity(batch.len() * os),
+    );
+    for (r, c) in parts {
+        reference.extend(r);
+        cpu.extend(c);
     }
     (reference, cpu)
 }

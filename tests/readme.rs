@@ -34,3 +34,20 @@ fn readme_quick_start_is_two_commands() {
         ["cargo run --release -- eval d_ggx 0.5 0.25", "cargo test"]
     );
 }
+
+#[test]
+fn readme_shows_the_examples_own_code() {
+    let readme = include_str!("../README.md");
+    let example = include_str!("../examples/check_my_shader.rs");
+    let start =
+        example.find("// README:start\n").expect("start marker") + "// README:start\n".len();
+    let end = example.find("    // README:end").expect("end marker");
+    let body: Vec<&str> = example[start..end]
+        .lines()
+        .map(|l| l.strip_prefix("    ").unwrap_or(l))
+        .collect();
+    assert!(
+        readme.contains(&body.join("\n")),
+        "README.md's custom-shader example differs from examples/check_my_shader.rs"
+    );
+}

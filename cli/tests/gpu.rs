@@ -1,0 +1,228 @@
+//! The GPU parity harness on a real adapter (lavapipe in CI). Without an adapter each test
+//! says why it skips, unless REFSHADE_REQUIRE_GPU=1 makes that a failure.
+
+use std::process::Command;
+
+use refshade::catalogue::{self, Entry, CATALOGUE};
+use refshade::gpu::{self, Custom, FunctionReport, Gpu, Plan, Signature};
+use refshade::wgsl::{self, Module};
+
+#[path = "../../examples/check_my_shader.rs"]
+mod example;
+
+fn adapter() -> Option<Gpu> {
+    match Gpu::new(None) {
+        Ok(g) => Some(g),
+        Err(e) if gpu::gpu_required_by_env() => panic!("REFSHADE_REQUIRE_GPU=1, but {e}"),
+        Err(e) => {
+            eprintln!("skipping: {e}");
+            None
+        }
+    }
+}
+
+fn small_plan() -> Plan {
+    Plan {
+        count: 20_000,
+        fragment: true,
+        ..Plan::default()
+    }
+}
+
+/// Checks `entry`'s WGSL as given in `library` (perhaps altered) against the f64 reference.
+fn check_source(gpu: &Gpu, entry: &'static Entry, library: &str) -> FunctionReport {
+    let reference = move |r: &[f64], u: &[u32]| {
+        entry.eval_slices::<f64>(r, u).unwrap()[..entry.output.len()].to_vec()
+    };
+    let custom = Custom {
+        source: library,
+        signature: Signature::of(entry),
+        reference: &reference,
+        tolerance: entry.gpu_bound(),
+    };
+    gpu.check_custom(&custom, &small_plan()).unwrap()
+}
+
+#[test]
+fn every_catalogue_function_passes_on_every_path() {
+    let Some(gpu) = adapter() else { return };
+    println!("adapter: {:?}", gpu.adapter());
+    let mut failed = Vec::new();
+    for entry in CATALOGUE {
+        let r = gpu.check_entry(entry, &small_plan()).unwrap();
+        let g = r.gpu.as_ref().unwrap();
+        println!(
+            "{:<30} gpu {:>7.2} ulp  literal {:>7.2}  fragment {:>7.2}  bit-same {:>5.1}%",
+            r.name,
+            g.max_ulp,
+            r.literal.as_ref().unwrap().max_ulp,
+            r.fragment.as_ref().unwrap().max_ulp,
+            100.0 * g.bit_identical.unwrap()
+        );
+        if !r.pass {
+            failed.push(format!("{}: {:?}", r.name, r));
+        }
+    }
+    assert!(failed.is_empty(), "{failed:#?}");
+}
+
+#[test]
+fn wrong_twins_fail_the_check() {
+    let Some(gpu) = adapter() else { return };
+    let brdf = Module::Brdf.source();
+    let tonemap = Module::Tonemap.source();
+    let d_ggx = catalogue::find("d_ggx").unwrap();
+    let specular = catalogue::find("specular_cook_torrance").unwrap();
+    let uncharted2 = catalogue::find("uncharted2").unwrap();
+    // The untouched sources pass through the same path, so a failure below is the mutation's.
+    assert!(check_source(&gpu, d_ggx, brdf).pass);
+    assert!(check_source(&gpu, uncharted2, tonemap).pass);
+    let cases = [
+        (
+            d_ggx,
+            brdf.replace("3.14159265358979323846", "3.1416"),
+            "π written as 3.1416",
+        ),
+        (
+            specular,
+            brdf.replace("d_ggx(n_dot_h, r * r)", "d_ggx(n_dot_h, r)"),
+            "roughness passed where α belongs",
+        ),
+        (
+            uncharted2,
+            tonemap.replace("hable(11.2)", "hable(11.0)"),
+            "white point 11.0",
+        ),
+    ];
+    for (entry, source, what) in cases {
+        assert_ne!(
+            source,
+            entry.module.source(),
+            "{what}: the mutation applies"
+        );
+        let report = check_source(&gpu, entry, &source);
+        assert!(!report.pass, "{what} passed the check: {report:?}");
+    }
+}
+
+#[test]
+fn users_own_shader_example_passes() {
+    example::main().unwrap();
+}
+
+#[test]
+fn compute_literal_and_fragment_paths_agree_where_exact() {
+    // k_ibl is one multiply and one divide: every path must give the CPU's f32 bits.
+    let Some(gpu) = adapter() else { return };
+    let r = gpu
+        .check_entry(catalogue::find("k_ibl").unwrap(), &small_plan())
+        .unwrap();
+    assert_eq!(r.gpu.as_ref().unwrap().bit_identical, Some(1.0));
+    assert!(r.literal.unwrap().max_ulp <= 0.5 && r.fragment.unwrap().max_ulp <= 0.5);
+}
+
+#[test]
+fn refshade_check_json_reports_every_function() {
+    let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+        .args(["check", "--json", "--count", "100000"])
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let functions = json["functions"].as_array().unwrap();
+    assert_eq!(functions.len(), CATALOGUE.len());
+    for (f, entry) in functions.iter().zip(CATALOGUE) {
+        assert_eq!(f["name"], entry.name);
+        assert!(f["count"].as_u64().unwrap() >= 100_000);
+        assert!(f["cpu_f32"]["max_ulp"].is_number());
+    }
+    let seed = json["seed"].as_u64().unwrap();
+    assert_eq!(seed, Plan::default().seed);
+    if json["adapter"].is_null() {
+        assert!(
+            !gpu::gpu_required_by_env(),
+            "REFSHADE_REQUIRE_GPU=1, but no adapter"
+        );
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "no adapter: CPU columns and exit 0"
+        );
+        assert!(String::from_utf8_lossy(&out.stderr).contains("mesa-vulkan-drivers"));
+    } else {
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(functions
+            .iter()
+            .all(|f| f["pass"] == true && f["gpu"]["max_ulp"].is_number()));
+        assert!(json["adapter"]["backend"].is_string());
+    }
+}
+
+#[test]
+fn refshade_check_rejects_bad_options() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_refshade"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = run(&["check", "--backend", "glide"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown backend 'glide'"));
+    let out = run(&["check", "--only", "d_gg"]);
+    assert_eq!(out.status.code(), Some(2));
+    #[cfg(not(target_os = "macos"))]
+    {
+        // No Metal adapter exists off Apple platforms: --require-gpu makes that exit 3.
+        let out = run(&[
+            "check",
+            "--backend",
+            "metal",
+            "--require-gpu",
+            "--count",
+            "10",
+        ]);
+        assert_eq!(out.status.code(), Some(3));
+        let out = run(&[
+            "check",
+            "--backend",
+            "metal",
+            "--count",
+            "1000",
+            "--only",
+            "d_ggx",
+        ]);
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "without --require-gpu the CPU column still runs"
+        );
+        assert!(String::from_utf8_lossy(&out.stdout).contains("adapter: none"));
+    }
+}
+
+#[test]
+fn wrappers_validate_for_every_entry() {
+    // Generated shaders are checked by naga before any device sees them; here without one.
+    for entry in CATALOGUE {
+        let sig = Signature::of(entry);
+        let library = wgsl::compose(&[entry.module]);
+        for source in [
+            gpu::compute_wrapper(&library, &sig),
+            gpu::fragment_wrapper(&library, &sig),
+        ] {
+            let module = naga::front::wgsl::parse_str(&source)
+                .unwrap_or_else(|e| panic!("{}: {}", entry.name, e.emit_to_string(&source)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::all(),
+            )
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {}", entry.name, e.emit_to_string(&source)));
+        }
+    }
+}
