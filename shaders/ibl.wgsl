@@ -98,3 +98,82 @@ fn dfg(n_dot_v: f32, roughness: f32, model: u32, samples: u32) -> vec2<f32> {
     }
     return vec2<f32>(scale, bias) / f32(n);
 }
+
+// The largest radiance (and SH coefficient magnitude) the readers take: +-inf become it.
+const REFSHADE_RADIANCE_CAP: f32 = 1e18;
+
+// Prefiltered-environment mip level [the baker's and the reader's one mapping]:
+// lod = r (levels - 1); level 0 is the mirror, the last level r = 1.
+fn roughness_to_lod(roughness: f32, levels: u32) -> f32 {
+    return saturate(roughness) * f32(max(levels, 1u) - 1u);
+}
+
+// Split-sum specular [Karis 2013]: prefiltered (F_r scale + bias), F_r the roughness-aware
+// Fresnel at n.v, dfg = the LUT's (scale, bias).
+fn specular_ibl(prefiltered: vec3<f32>, f0: vec3<f32>, n_dot_v: f32, roughness: f32, dfg: vec2<f32>) -> vec3<f32> {
+    let f = fresnel_schlick_roughness(f0, n_dot_v, roughness);
+    let l = clamp(prefiltered, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
+    return l * (f * saturate(dfg.x) + vec3<f32>(saturate(dfg.y)));
+}
+
+// Single plus multiple scattering for image-based light [Fdez-Aguera 2019]:
+// FssEss = f0 scale + bias, Ems = 1 - (scale + bias), Favg = f0 + (1 - f0) / 21,
+// FmsEms = Ems FssEss Favg / (1 - Favg Ems); returns FssEss + FmsEms.
+fn multiscatter_ibl(f0: vec3<f32>, dfg: vec2<f32>) -> vec3<f32> {
+    let f0s = saturate(f0);
+    let scale = saturate(dfg.x);
+    let bias = saturate(dfg.y);
+    let ems = 1.0 - saturate(scale + bias);
+    let fss_ess = f0s * scale + vec3<f32>(bias);
+    let f_avg = f0s + (vec3<f32>(1.0) - f0s) * (1.0 / 21.0);
+    // 1 - Favg Ems >= scale + bias; the floor only guards scale + bias = 0.
+    let denom = max(vec3<f32>(1.0) - f_avg * ems, vec3<f32>(1e-6));
+    return fss_ess + fss_ess * f_avg * ems / denom;
+}
+
+// Energy compensation for direct light [Kulla and Conty 2017; Filament]: 1 + f0 (1/E - 1),
+// E = scale + bias, the lobe's directional albedo at f0 = 1.
+fn energy_compensation(f0: vec3<f32>, e: f32) -> vec3<f32> {
+    let ee = clamp(e, 1e-4, 1.0);
+    return vec3<f32>(1.0) + saturate(f0) * (1.0 / ee - 1.0);
+}
+
+// DFG LUT coordinate: texel centres at (i + 0.5) / N, so with linear filtering and
+// clamp-to-edge the coordinate is (n.v, r).
+fn dfg_lut_uv(n_dot_v: f32, roughness: f32) -> vec2<f32> {
+    return vec2<f32>(saturate(n_dot_v), saturate(roughness));
+}
+
+// Irradiance from nine SH coefficients of radiance [Ramamoorthi and Hanrahan 2001]:
+// E(n) = sum A_l L_lm Y_lm(n), A = (pi, 2 pi / 3, pi / 4); order L00, L1-1, L10, L11,
+// L2-2, L2-1, L20, L21, L22.
+fn refshade_sh_coefficient(c: vec3<f32>) -> vec3<f32> {
+    return clamp(c, vec3<f32>(-REFSHADE_RADIANCE_CAP), vec3<f32>(REFSHADE_RADIANCE_CAP));
+}
+
+fn sh9_irradiance(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, c4: vec3<f32>, c5: vec3<f32>, c6: vec3<f32>, c7: vec3<f32>, c8: vec3<f32>) -> vec3<f32> {
+    let d = clamp(n, vec3<f32>(-1.0), vec3<f32>(1.0));
+    let y0 = 0.28209479177387814;   // 1 / (2 sqrt(pi))
+    let y1 = 0.4886025119029199;    // sqrt(3 / (4 pi))
+    let y2 = 1.0925484305920792;    // sqrt(15 / (4 pi))
+    let y20 = 0.31539156525252005;  // sqrt(5 / (16 pi))
+    let y22 = 0.5462742152960396;   // sqrt(15 / (16 pi))
+    let a1 = 2.0 * REFSHADE_PI / 3.0;
+    let a2 = REFSHADE_PI / 4.0;
+    var e = refshade_sh_coefficient(c0) * (REFSHADE_PI * y0);
+    e += refshade_sh_coefficient(c1) * (a1 * (y1 * d.y));
+    e += refshade_sh_coefficient(c2) * (a1 * (y1 * d.z));
+    e += refshade_sh_coefficient(c3) * (a1 * (y1 * d.x));
+    e += refshade_sh_coefficient(c4) * (a2 * (y2 * d.x * d.y));
+    e += refshade_sh_coefficient(c5) * (a2 * (y2 * d.y * d.z));
+    e += refshade_sh_coefficient(c6) * (a2 * (y20 * (3.0 * d.z * d.z - 1.0)));
+    e += refshade_sh_coefficient(c7) * (a2 * (y2 * d.x * d.z));
+    e += refshade_sh_coefficient(c8) * (a2 * (y22 * (d.x * d.x - d.y * d.y)));
+    return e;
+}
+
+// Lambertian diffuse from irradiance: albedo E / pi.
+fn diffuse_ibl(albedo: vec3<f32>, irradiance: vec3<f32>) -> vec3<f32> {
+    let e = clamp(irradiance, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
+    return saturate(albedo) * e * REFSHADE_FRAC_1_PI;
+}

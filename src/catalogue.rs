@@ -87,6 +87,10 @@ pub enum Domain {
     /// A tangent-space direction of any length with z ≥ 0; measured over `[0, 1]` per
     /// component (GGX is isotropic, so one octant stands for all).
     Direction,
+    /// A spherical-harmonic coefficient of radiance above band 0, `[-1, 1]` measured.
+    ShCoefficient,
+    /// A count of mip levels, `[1, 16]`.
+    MipLevels,
     /// A sample index, any `u32`.
     SampleIndex,
     /// A sample count, `[1, 2²⁴]`.
@@ -107,6 +111,8 @@ impl Domain {
             | Domain::Display => (0.0, 1.0),
             Domain::UnitInterval => (0.0, 0.999),
             Domain::Direction => (0.0, 1.0),
+            Domain::ShCoefficient => (-1.0, 1.0),
+            Domain::MipLevels => (1.0, 16.0),
             Domain::Radiance => (0.0, 64.0),
             Domain::WhitePoint => (0.5, 16.0),
             Domain::SampleIndex => (0.0, 4096.0),
@@ -119,6 +125,7 @@ impl Domain {
     pub fn accepted(self) -> (u32, u32) {
         match self {
             Domain::SampleCount => (1, ibl::MAX_SAMPLES),
+            Domain::MipLevels => (1, 16),
             Domain::Choice(names) => (0, names.len() as u32 - 1),
             _ => (0, u32::MAX),
         }
@@ -137,6 +144,8 @@ impl Domain {
             Domain::WhitePoint => &[0.5, 1.0, 11.2, 16.0],
             Domain::UnitInterval => &[0.0, 0.5, 0.999],
             Domain::Direction => &[0.0, 0.6, 0.8, 1.0],
+            Domain::ShCoefficient => &[-1.0, 0.0, 0.5, 1.0],
+            Domain::MipLevels => &[1.0, 6.0, 16.0],
             Domain::SampleIndex => &[0.0, 1.0, 4095.0],
             Domain::SampleCount => &[1.0, 2.0, 4096.0],
             Domain::Choice(_) => &[0.0, 1.0],
@@ -179,6 +188,8 @@ impl Domain {
             Domain::WhitePoint => "white > 0",
             Domain::UnitInterval => "[0,1)",
             Domain::Direction => "direction",
+            Domain::ShCoefficient => "SH coefficient",
+            Domain::MipLevels => "levels",
             Domain::SampleIndex => "index",
             Domain::SampleCount => "count",
             Domain::Choice(_) => "choice",
@@ -709,6 +720,18 @@ const C_DISPLAY: Arg = arg("c", Scalar, Display);
 /// The names of the DFG models, in the order of their `u32` codes.
 pub const DFG_MODEL_NAMES: &[&str] = &["schlick-ggx", "height-correlated"];
 
+const SH: [Arg; 9] = [
+    arg("c0", Vec3, Radiance),
+    arg("c1", Vec3, ShCoefficient),
+    arg("c2", Vec3, ShCoefficient),
+    arg("c3", Vec3, ShCoefficient),
+    arg("c4", Vec3, ShCoefficient),
+    arg("c5", Vec3, ShCoefficient),
+    arg("c6", Vec3, ShCoefficient),
+    arg("c7", Vec3, ShCoefficient),
+    arg("c8", Vec3, ShCoefficient),
+];
+
 /// Every function of refshade, in SPEC.md's order.
 pub static CATALOGUE: &[Entry] = &[
     // ---- brdf ----
@@ -1049,6 +1072,83 @@ pub static CATALOGUE: &[Entry] = &[
         tolerance: Tolerance::new(64.0, 2e-5),
         gpu_tolerance: None,
         eval: eval!(a => ibl::dfg::<T>(a.real(), a.roughness(), a.dfg_model(), a.uint())),
+    },
+    Entry {
+        name: "roughness_to_lod",
+        module: Module::Ibl,
+        args: &[ROUGHNESS, arg("levels", Uint, MipLevels)],
+        output: Scalar,
+        formula: "r · (levels − 1)",
+        source: "the baker's and the reader's one mapping; Karis 2013",
+        tolerance: Tolerance::new(1.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::roughness_to_lod(a.roughness(), a.uint())),
+    },
+    Entry {
+        name: "specular_ibl",
+        module: Module::Ibl,
+        args: &[arg("prefiltered", Vec3, Radiance), F0, COS_V, ROUGHNESS, arg("dfg", Vec2, Reflectance)],
+        output: Vec3,
+        formula: "prefiltered · (F_r · scale + bias), F_r = fresnel_schlick_roughness(f0, n·v, r)",
+        source: "Karis 2013",
+        tolerance: Tolerance::new(16.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::specular_ibl::<T>(a.vec3(), a.vec3(), a.real(), a.roughness(), a.vec2())),
+    },
+    Entry {
+        name: "multiscatter_ibl",
+        module: Module::Ibl,
+        args: &[F0, arg("dfg", Vec2, Reflectance)],
+        output: Vec3,
+        formula: "FssEss + Ems · FssEss · Favg / (1 − Favg · Ems); FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0)/21",
+        source: "Fdez-Agüera 2019",
+        tolerance: Tolerance::new(16.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::multiscatter_ibl::<T>(a.vec3(), a.vec2())),
+    },
+    Entry {
+        name: "energy_compensation",
+        module: Module::Ibl,
+        args: &[F0, arg("e", Scalar, Reflectance)],
+        output: Vec3,
+        formula: "1 + f0 (1/E − 1), E = scale + bias",
+        source: "Kulla and Conty 2017; Filament",
+        tolerance: Tolerance::new(8.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::energy_compensation::<T>(a.vec3(), a.real())),
+    },
+    Entry {
+        name: "dfg_lut_uv",
+        module: Module::Ibl,
+        args: &[COS_V, ROUGHNESS],
+        output: Vec2,
+        formula: "(n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge",
+        source: "SPEC.md LUT layout",
+        tolerance: Tolerance::new(0.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::dfg_lut_uv::<T>(a.real(), a.roughness())),
+    },
+    Entry {
+        name: "sh9_irradiance",
+        module: Module::Ibl,
+        args: &[arg("n", Vec3, Direction), SH[0], SH[1], SH[2], SH[3], SH[4], SH[5], SH[6], SH[7], SH[8]],
+        output: Vec3,
+        formula: "Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4), real SH to l = 2",
+        source: "Ramamoorthi and Hanrahan 2001",
+        tolerance: Tolerance::new(12.0, 2e-6),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::sh9_irradiance::<T>(a.vec3(), a.vec3(), a.vec3(), a.vec3(), a.vec3(), a.vec3(), a.vec3(), a.vec3(), a.vec3(), a.vec3())),
+    },
+    Entry {
+        name: "diffuse_ibl",
+        module: Module::Ibl,
+        args: &[arg("albedo", Vec3, Reflectance), arg("irradiance", Vec3, Radiance)],
+        output: Vec3,
+        formula: "albedo · E / π",
+        source: "Lambert; Ramamoorthi and Hanrahan 2001",
+        tolerance: Tolerance::new(3.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => ibl::diffuse_ibl::<T>(a.vec3(), a.vec3())),
     },
 ];
 

@@ -5,8 +5,8 @@
 //! Twin: `shaders/ibl.wgsl`.
 
 use crate::brdf::{
-    g_smith_ggx_correlated, g_smith_schlick_ggx, k_ibl, lambda_ggx, pow5, ALPHA_FLOOR,
-    MIN_SHADE_N_DOT_V,
+    fresnel_schlick_roughness, g_smith_ggx_correlated, g_smith_schlick_ggx, k_ibl, lambda_ggx,
+    pow5, ALPHA_FLOOR, MIN_SHADE_N_DOT_V,
 };
 use crate::real::{Alpha, Real, Roughness, Vector2, Vector3};
 
@@ -175,4 +175,146 @@ pub fn dfg<T: Real>(
     }
     let n = T::from_u32(n);
     T::Vec2::new(scale / n, bias / n)
+}
+
+/// The prefiltered-environment mip level for a roughness, lod = r · (levels − 1): level 0 is
+/// the mirror (the environment itself), the last level r = 1. The baker (`refshade
+/// prefilter`) and the WGSL reader both call this one function. r is clamped to `[0, 1]`;
+/// `levels` 0 is taken as 1.
+#[inline]
+pub fn roughness_to_lod<T: Real>(roughness: Roughness<T>, levels: u32) -> T {
+    roughness.0.saturate() * T::from_u32(levels.max(1) - 1)
+}
+
+/// The largest radiance (and SH coefficient magnitude) the IBL readers take: ±∞ become it,
+/// so that ∞ · 0 cannot make a NaN.
+pub const RADIANCE_CAP: f64 = 1e18;
+
+#[inline]
+fn radiance<T: Real>(c: T::Vec3) -> T::Vec3 {
+    c.map(|x| x.clamp_to(T::ZERO, T::lit(RADIANCE_CAP)))
+}
+
+/// The split-sum specular term, prefiltered · (F_r · scale + bias) with F_r the
+/// roughness-aware Fresnel at n·v [Karis 2013; Lagarde and de Rousiers 2014].
+///
+/// `dfg` is the LUT's (scale, bias) at (n·v, r), clamped to `[0, 1]`; prefiltered radiance
+/// to `[0, RADIANCE_CAP]`; the Fresnel term clamps as [`fresnel_schlick_roughness`].
+#[inline]
+pub fn specular_ibl<T: Real>(
+    prefiltered: T::Vec3,
+    f0: T::Vec3,
+    n_dot_v: T,
+    roughness: Roughness<T>,
+    dfg: T::Vec2,
+) -> T::Vec3 {
+    let f = fresnel_schlick_roughness::<T>(f0, n_dot_v, roughness);
+    radiance::<T>(prefiltered) * (f * dfg.x().saturate() + T::Vec3::splat(dfg.y().saturate()))
+}
+
+/// Single- plus multiple-scattering specular energy for image-based light, FssEss + FmsEms,
+/// with FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0) / 21 and
+/// FmsEms = Ems · FssEss · Favg / (1 − Favg · Ems) [Fdez-Agüera 2019].
+///
+/// Multiplies the prefiltered radiance in place of `f0 · scale + bias`. f0 is clamped to
+/// `[0, 1]`, scale + bias to `[0, 1]`.
+#[inline]
+pub fn multiscatter_ibl<T: Real>(f0: T::Vec3, dfg: T::Vec2) -> T::Vec3 {
+    let f0 = f0.saturate();
+    let (scale, bias) = (dfg.x().saturate(), dfg.y().saturate());
+    let ems = T::ONE - (scale + bias).saturate();
+    let fss_ess = f0 * scale + T::Vec3::splat(bias);
+    let f_avg = f0 + (T::Vec3::splat(T::ONE) - f0) * T::lit(1.0 / 21.0);
+    // 1 − Favg · Ems ≥ 1 − Ems = scale + bias; the floor only guards scale + bias = 0.
+    let denom = (T::Vec3::splat(T::ONE) - f_avg * ems).map(|d| d.max(T::lit(1e-6)));
+    fss_ess + fss_ess * f_avg * ems / denom
+}
+
+/// Energy compensation of a single-scattering specular lobe for direct light, 1 + f0 (1/E − 1),
+/// with E = scale + bias the lobe's directional albedo at f0 = 1 [Kulla and Conty 2017;
+/// Filament]. E is clamped to `[1e-4, 1]`, f0 to `[0, 1]`.
+#[inline]
+pub fn energy_compensation<T: Real>(f0: T::Vec3, e: T) -> T::Vec3 {
+    let e = e.clamp_to(T::lit(1e-4), T::ONE);
+    T::Vec3::splat(T::ONE) + f0.saturate() * (T::ONE / e - T::ONE)
+}
+
+/// The texture coordinate of the DFG LUT for (n·v, r): SPEC.md's layout puts texel centres
+/// at (i + 0.5) / N, so with linear filtering and clamp-to-edge the coordinate is (n·v, r)
+/// itself, clamped to `[0, 1]`.
+#[inline]
+pub fn dfg_lut_uv<T: Real>(n_dot_v: T, roughness: Roughness<T>) -> T::Vec2 {
+    T::Vec2::new(n_dot_v.saturate(), roughness.0.saturate())
+}
+
+/// Irradiance E(n) from nine spherical-harmonic coefficients of radiance, in the order
+/// L00, L1−1, L10, L11, L2−2, L2−1, L20, L21, L22 of the real basis
+/// [Ramamoorthi and Hanrahan 2001]: E(n) = Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4).
+///
+/// n should have unit length; it is not normalised, but its components are clamped to
+/// `[-1, 1]`, and the coefficients to `[-RADIANCE_CAP, RADIANCE_CAP]`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn sh9_irradiance<T: Real>(
+    n: T::Vec3,
+    c0: T::Vec3,
+    c1: T::Vec3,
+    c2: T::Vec3,
+    c3: T::Vec3,
+    c4: T::Vec3,
+    c5: T::Vec3,
+    c6: T::Vec3,
+    c7: T::Vec3,
+    c8: T::Vec3,
+) -> T::Vec3 {
+    let basis = sh9_basis::<T>(n.map(|x| x.clamp_to(-T::ONE, T::ONE)));
+    let cap = T::lit(RADIANCE_CAP);
+    let band = [
+        T::PI,
+        T::lit(2.0 * core::f64::consts::PI / 3.0),
+        T::lit(core::f64::consts::PI / 4.0),
+    ];
+    let coefficients = [c0, c1, c2, c3, c4, c5, c6, c7, c8];
+    let mut e = T::Vec3::splat(T::ZERO);
+    for (k, c) in coefficients.iter().enumerate() {
+        let a = band[if k == 0 {
+            0
+        } else if k < 4 {
+            1
+        } else {
+            2
+        }];
+        e = e + c.map(|x| x.clamp_to(-cap, cap)) * (a * basis[k]);
+    }
+    e
+}
+
+/// The nine real spherical harmonics Y_lm(n), l ≤ 2, in the order of [`sh9_irradiance`].
+#[inline]
+pub(crate) fn sh9_basis<T: Real>(n: T::Vec3) -> [T; 9] {
+    use core::f64::consts::PI;
+    let (x, y, z) = (n.x(), n.y(), n.z());
+    let y0 = T::lit(0.5 / PI.sqrt());
+    let y1 = T::lit((3.0 / (4.0 * PI)).sqrt());
+    let y2 = T::lit((15.0 / (4.0 * PI)).sqrt());
+    let y20 = T::lit((5.0 / (16.0 * PI)).sqrt());
+    let y22 = T::lit((15.0 / (16.0 * PI)).sqrt());
+    [
+        y0,
+        y1 * y,
+        y1 * z,
+        y1 * x,
+        y2 * x * y,
+        y2 * y * z,
+        y20 * (T::lit(3.0) * z * z - T::ONE),
+        y2 * x * z,
+        y22 * (x * x - y * y),
+    ]
+}
+
+/// Lambertian diffuse from irradiance, albedo · E / π. albedo is clamped to `[0, 1]`,
+/// irradiance to `[0, RADIANCE_CAP]`.
+#[inline]
+pub fn diffuse_ibl<T: Real>(albedo: T::Vec3, irradiance: T::Vec3) -> T::Vec3 {
+    albedo.saturate() * radiance::<T>(irradiance) * T::FRAC_1_PI
 }

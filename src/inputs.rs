@@ -190,7 +190,30 @@ pub fn grid(args: &[Arg], budget: usize) -> Batch {
             .floor()
             .max(2.0) as usize
     };
-    let axes: Vec<Vec<f64>> = slots.iter().map(|(d, o)| grid_axis(*d, *o, k)).collect();
+    // With more continuous slots than the budget affords two values each, the first
+    // log2(budget) of them take two values and the rest sit at their domain's midpoint.
+    let per_point = (budget / fixed_points.max(1)).max(1);
+    let varied = if k == 2 {
+        (usize::BITS - 1 - per_point.leading_zeros()) as usize
+    } else {
+        usize::MAX
+    };
+    let mut free_seen = 0;
+    let axes: Vec<Vec<f64>> = slots
+        .iter()
+        .map(|(d, o)| {
+            if fixed(*d, *o) {
+                return grid_axis(*d, *o, k);
+            }
+            free_seen += 1;
+            if free_seen > varied {
+                let (lo, hi) = d.range();
+                vec![(lo + hi) / 2.0]
+            } else {
+                grid_axis(*d, *o, k)
+            }
+        })
+        .collect();
     let mut batch = Batch::new(args);
     cartesian(&axes, |row| batch.push_slots(args, row));
     batch
@@ -207,16 +230,39 @@ pub fn edges(args: &[Arg]) -> Batch {
         })
         .collect();
     let mut batch = Batch::new(args);
-    cartesian(&per_arg, |values| {
+    let mut push = |values: &[f64]| {
         let slots: Vec<f64> = args
             .iter()
             .zip(values)
             .flat_map(|(a, v)| std::iter::repeat_n(*v, a.shape.len()))
             .collect();
         batch.push_slots(args, &slots);
-    });
+    };
+    let combinations: usize = per_arg.iter().map(Vec::len).product();
+    if combinations <= MAX_EDGE_COMBINATIONS {
+        cartesian(&per_arg, push);
+    } else {
+        // Too many arguments for every combination: each argument takes each of its edges
+        // while the others sit at their first, middle and last edges.
+        for pick in [0.0, 0.5, 1.0] {
+            let base: Vec<f64> = per_arg
+                .iter()
+                .map(|e| e[((e.len() - 1) as f64 * pick) as usize])
+                .collect();
+            for (k, values) in per_arg.iter().enumerate() {
+                for v in values {
+                    let mut row = base.clone();
+                    row[k] = *v;
+                    push(&row);
+                }
+            }
+        }
+    }
     batch
 }
+
+/// The most edge-case combinations [`edges`] enumerates in full.
+const MAX_EDGE_COMBINATIONS: usize = 1 << 16;
 
 fn random_in(domain: Domain, default: Option<u32>, rng: &mut SplitMix64) -> f64 {
     let (lo, hi) = domain.range();

@@ -102,6 +102,7 @@ pub trait Vector3<T: Real>:
     + Sub<Output = Self>
     + Mul<Output = Self>
     + Mul<T, Output = Self>
+    + Div<Output = Self>
     + Div<T, Output = Self>
     + Components<T>
     + Send

@@ -174,6 +174,54 @@ fn references() -> Vec<(&'static str, Reference)> {
             let phi = 2.0 * PI * u;
             vec![sin_t * phi.cos(), sin_t * phi.sin(), cos_t]
         }),
+        ("roughness_to_lod", |r, u| vec![r[0] * (u[0] as f64 - 1.0)]),
+        ("specular_ibl", |r, _| {
+            let (nv, rough, scale, bias) = (r[6], r[7], r[8], r[9]);
+            (0..3)
+                .map(|c| r[c] * (schlick(r[3 + c], (1.0 - rough).max(r[3 + c]), nv) * scale + bias))
+                .collect()
+        }),
+        ("multiscatter_ibl", |r, _| {
+            let (scale, bias) = (r[3], r[4]);
+            let ess = (scale + bias).min(1.0); // the documented clamp: a LUT never exceeds 1
+            (0..3)
+                .map(|c| {
+                    let f0 = r[c];
+                    let fss_ess = f0 * scale + bias;
+                    let f_avg = f0 + (1.0 - f0) / 21.0;
+                    let ems = 1.0 - ess;
+                    fss_ess + ems * fss_ess * f_avg / (1.0 - f_avg * ems)
+                })
+                .collect()
+        }),
+        ("energy_compensation", |r, _| {
+            (0..3)
+                .map(|c| 1.0 + r[c] * (1.0 / r[3].max(1e-4) - 1.0))
+                .collect()
+        }), // E >= 1e-4, as documented
+        ("dfg_lut_uv", |r, _| vec![r[0], r[1]]),
+        ("sh9_irradiance", |r, _| {
+            // Ramamoorthi and Hanrahan 2001, eq. 13, with its constants in closed form.
+            let (x, y, z) = (r[0], r[1], r[2]);
+            let c1 = PI / 4.0 * (15.0 / (16.0 * PI)).sqrt();
+            let c2 = PI / 3.0 * (3.0 / (4.0 * PI)).sqrt();
+            let c3 = 3.0 * PI / 4.0 * (5.0 / (16.0 * PI)).sqrt();
+            let c4 = PI * 0.5 / PI.sqrt();
+            let c5 = PI / 4.0 * (5.0 / (16.0 * PI)).sqrt();
+            (0..3)
+                .map(|k| {
+                    let l = |i: usize| r[3 + 3 * i + k];
+                    let (l00, l1m1, l10, l11, l2m2, l2m1, l20, l21, l22) =
+                        (l(0), l(1), l(2), l(3), l(4), l(5), l(6), l(7), l(8));
+                    c1 * l22 * (x * x - y * y) + c3 * l20 * z * z + c4 * l00 - c5 * l20
+                        + 2.0 * c1 * (l2m2 * x * y + l21 * x * z + l2m1 * y * z)
+                        + 2.0 * c2 * (l11 * x + l1m1 * y + l10 * z)
+                })
+                .collect()
+        }),
+        ("diffuse_ibl", |r, _| {
+            (0..3).map(|c| r[c] * r[3 + c] / PI).collect()
+        }),
     ]
 }
 
