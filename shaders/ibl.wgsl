@@ -123,11 +123,14 @@ fn multiscatter_ibl(f0: vec3<f32>, dfg: vec2<f32>) -> vec3<f32> {
     let f0s = saturate(f0);
     let scale = saturate(dfg.x);
     let bias = saturate(dfg.y);
-    let ems = 1.0 - saturate(scale + bias);
+    let ess = saturate(scale + bias);
+    let ems = 1.0 - ess;
     let fss_ess = f0s * scale + vec3<f32>(bias);
-    let f_avg = f0s + (vec3<f32>(1.0) - f0s) * (1.0 / 21.0);
-    // 1 - Favg Ems >= scale + bias; the floor only guards scale + bias = 0.
-    let denom = max(vec3<f32>(1.0) - f_avg * ems, vec3<f32>(1e-6));
+    let one_minus_f0 = vec3<f32>(1.0) - f0s;
+    let f_avg = f0s + one_minus_f0 * (1.0 / 21.0);
+    // 1 - Favg Ems = (1 - f0) 20/21 + Favg Ess: non-negative terms, no cancellation for
+    // bright metals; the floor only guards f0 = 1 with scale + bias = 0.
+    let denom = max(one_minus_f0 * (20.0 / 21.0) + f_avg * ess, vec3<f32>(1e-6));
     return fss_ess + fss_ess * f_avg * ems / denom;
 }
 

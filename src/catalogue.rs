@@ -1102,7 +1102,7 @@ pub static CATALOGUE: &[Entry] = &[
         output: Vec3,
         formula: "FssEss + Ems · FssEss · Favg / (1 − Favg · Ems); FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0)/21",
         source: "Fdez-Agüera 2019",
-        tolerance: Tolerance::new(16.0, 0.0),
+        tolerance: Tolerance::new(8.0, 0.0),
         gpu_tolerance: None,
         eval: eval!(a => ibl::multiscatter_ibl::<T>(a.vec3(), a.vec2())),
     },

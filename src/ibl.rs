@@ -222,11 +222,15 @@ pub fn specular_ibl<T: Real>(
 pub fn multiscatter_ibl<T: Real>(f0: T::Vec3, dfg: T::Vec2) -> T::Vec3 {
     let f0 = f0.saturate();
     let (scale, bias) = (dfg.x().saturate(), dfg.y().saturate());
-    let ems = T::ONE - (scale + bias).saturate();
+    let ess = (scale + bias).saturate();
+    let ems = T::ONE - ess;
     let fss_ess = f0 * scale + T::Vec3::splat(bias);
-    let f_avg = f0 + (T::Vec3::splat(T::ONE) - f0) * T::lit(1.0 / 21.0);
-    // 1 − Favg · Ems ≥ 1 − Ems = scale + bias; the floor only guards scale + bias = 0.
-    let denom = (T::Vec3::splat(T::ONE) - f_avg * ems).map(|d| d.max(T::lit(1e-6)));
+    let one_minus_f0 = T::Vec3::splat(T::ONE) - f0;
+    let f_avg = f0 + one_minus_f0 * T::lit(1.0 / 21.0);
+    // 1 − Favg · Ems = (1 − Favg) + Favg (1 − Ems) = (1 − f0) · 20/21 + Favg · Ess: a sum of
+    // non-negative terms, where the subtraction would cancel for bright metals at low
+    // roughness. The floor only guards f0 = 1 with scale + bias = 0.
+    let denom = (one_minus_f0 * T::lit(20.0 / 21.0) + f_avg * ess).map(|d| d.max(T::lit(1e-6)));
     fss_ess + fss_ess * f_avg * ems / denom
 }
 
