@@ -8,6 +8,7 @@ pub mod color;
 pub mod gpu;
 pub mod ibl;
 pub mod inputs;
+pub mod lut;
 pub mod measure;
 pub mod real;
 pub mod tonemap;

@@ -427,3 +427,107 @@ fn dfg_error_map() {
         }
     }
 }
+
+#[test]
+#[ignore]
+fn dfg_sample_count_map() {
+    let dfg = catalogue::find("dfg").unwrap();
+    for n in [16usize, 128] {
+        let centres: Vec<f64> = if n == 16 {
+            (0..n).map(|i| (i as f64 + 0.5) / n as f64).collect()
+        } else {
+            vec![
+                0.5 / 128.0,
+                1.5 / 128.0,
+                3.5 / 128.0,
+                10.5 / 128.0,
+                40.5 / 128.0,
+                127.5 / 128.0,
+            ]
+        };
+        for samples in [8192u32, 16384] {
+            let mut worst = (0.0f64, 0.0, 0.0);
+            for code in 0..2u32 {
+                for &nv in &centres {
+                    for &r in &centres {
+                        let (s, b) = dfg_quadrature(nv, r, code == 1);
+                        let got = dfg
+                            .eval::<f64>(&Inputs {
+                                reals: vec![nv, r],
+                                uints: vec![code, samples],
+                            })
+                            .unwrap();
+                        let e = (got[0] - s).abs().max((got[1] - b).abs());
+                        if e > worst.0 {
+                            worst = (e, nv, r);
+                        }
+                    }
+                }
+            }
+            println!(
+                "N {n} samples {samples}: max {:.2e} at nv {:.4} r {:.4}",
+                worst.0, worst.1, worst.2
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn dfg_corner() {
+    for order in [16, 32, 64] {
+        let nv = 0.5 / 128.0;
+        let alpha = (0.5f64 / 128.0).powi(2);
+        let s = common::directional_albedo_with(nv, alpha, order, |c| {
+            (1.0 - (1.0 - c.v_dot_h).powi(5))
+                * d_ggx(c.n_dot_h, alpha)
+                * v_correlated(c.n_dot_v, c.n_dot_l, alpha)
+        });
+        let b = common::directional_albedo_with(nv, alpha, order, |c| {
+            (1.0 - c.v_dot_h).powi(5)
+                * d_ggx(c.n_dot_h, alpha)
+                * v_correlated(c.n_dot_v, c.n_dot_l, alpha)
+        });
+        println!("order {order}: {s} {b}");
+    }
+}
+
+#[test]
+#[ignore]
+fn dfg_product_rule_experiment() {
+    use glam::{DVec2, DVec3};
+    use refshade::brdf::{g_smith_ggx_correlated, lambda_ggx};
+    use refshade::ibl::importance_sample_ggx_visible;
+    let rule = |n: usize| common::gauss_legendre(n);
+    for (nphi, nz) in [(32usize, 32usize), (64, 64), (128, 64), (256, 128)] {
+        let gl = rule(nz);
+        let mut worst = 0.0f64;
+        for nv in [0.5f64 / 128.0, 0.0273, 0.2188, 0.4062, 0.6562, 0.8438, 1.0] {
+            for r in [0.5f64 / 128.0, 0.0273, 0.1562, 0.2188, 0.5, 1.0] {
+                let alpha = refshade::Alpha(r * r);
+                let v = DVec3::new((1.0 - nv * nv).sqrt(), 0.0, nv);
+                let inv_g1 = 1.0 + lambda_ggx(nv, alpha);
+                let (mut s, mut b) = (0.0, 0.0);
+                for i in 0..nphi {
+                    let x = (i as f64 + 0.5) / nphi as f64;
+                    for (t, w) in &gl {
+                        let y = 0.5 * (t + 1.0);
+                        let h = importance_sample_ggx_visible::<f64>(DVec2::new(x, y), v, alpha);
+                        let vh = v.dot(h).clamp(0.0, 1.0);
+                        let nl = 2.0 * vh * h.z - nv;
+                        if nl > 0.0 {
+                            let wt = g_smith_ggx_correlated(nv, nl, alpha) * inv_g1 * 0.5 * w
+                                / nphi as f64;
+                            let fc = (1.0 - vh).powi(5);
+                            s += (1.0 - fc) * wt;
+                            b += fc * wt;
+                        }
+                    }
+                }
+                let (qs, qb) = dfg_quadrature(nv, r, true);
+                worst = worst.max((s - qs).abs()).max((b - qb).abs());
+            }
+        }
+        println!("product rule {nphi}x{nz} = {}: max {worst:.2e}", nphi * nz);
+    }
+}

@@ -4,6 +4,7 @@
 
 use std::process::ExitCode;
 
+mod bake;
 mod check;
 
 use clap::{Parser, Subcommand};
@@ -38,6 +39,9 @@ enum Command {
     /// Exit status 0 when every function passes, 1 when any fails, 3 when `--require-gpu` is
     /// given and no adapter exists.
     Check(check::CheckArgs),
+    /// Bake the split-sum DFG LUT (SPEC.md's layout) to FILE: .csv, .exr (RGB32F: R scale,
+    /// G bias, B 0) or .png (16-bit RGB, the same channels).
+    Lut(bake::LutArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
         /// Print the catalogue as README.md's Markdown table instead.
@@ -87,6 +91,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Eval { words } => eval(&words),
         Command::Check(args) => return check::run(&args),
+        Command::Lut(args) => bake::lut(&args),
         Command::List { markdown } => {
             print!(
                 "{}",

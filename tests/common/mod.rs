@@ -83,22 +83,30 @@ pub fn directional_albedo_with(
 ) -> f64 {
     let theta_v = n_dot_v.clamp(-1.0, 1.0).acos();
     let v = [theta_v.sin(), 0.0, n_dot_v];
-    let width = alpha.max(1e-4);
+    let width = alpha.max(1e-7);
     let around = |centre: f64, scale: f64, lo: f64, hi: f64| {
-        let mut b = vec![lo, hi];
-        for k in -4..=12 {
-            let step = scale * 2f64.powi(k);
+        let mut b = vec![lo, hi, centre];
+        let mut step = scale / 16.0;
+        while step < hi - lo {
             b.push(centre - step);
             b.push(centre + step);
+            step *= 2.0;
         }
-        b.push(centre);
         b.retain(|x| *x >= lo && *x <= hi);
         b.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        b.dedup_by(|a, b| (*a - *b).abs() < 1e-13);
+        b.dedup_by(|a, b| (*a - *b).abs() < 1e-15);
         b
     };
+    // The lobe's width about the mirror direction: about 2α in θ, and in φ 2α·cos θ_v (a
+    // half vector tilted out of the plane of incidence moves l less, the more grazing v is),
+    // over sin θ.
     let theta_breaks = around(theta_v, width, 0.0, PI / 2.0);
-    let phi_breaks = around(PI, width / theta_v.sin().max(width), 0.0, PI);
+    let phi_breaks = around(
+        PI,
+        width * n_dot_v.max(1e-7) / theta_v.sin().max(width),
+        0.0,
+        PI,
+    );
     let rule = gauss_legendre(order);
     // Symmetric about the plane of v and n: integrate φ over [0, π] and double.
     2.0 * integrate_panels(&theta_breaks, &rule, |theta| {

@@ -1,0 +1,122 @@
+//! The DFG LUT baker: accuracy against independent quadrature at the default settings, and
+//! SPEC.md's layout (axes, texel centres, corners).
+
+mod common;
+
+use refshade::ibl::DfgModel;
+use refshade::lut::{DfgLut, LUT_DEFAULT_SAMPLES};
+
+fn bake(model: DfgModel, size: usize, samples: u32) -> DfgLut {
+    DfgLut::bake(model, size, samples, &|_| {}).unwrap()
+}
+
+#[test]
+fn default_lut_is_within_1e4_of_the_integral_at_every_texel() {
+    // Every texel of a 16 × 16 LUT, and the edge and corner texels of a 128 × 128 one
+    // (where n·v and r come closest to 0), both models.
+    let mut worst = 0.0f64;
+    for (m, model) in DfgModel::ALL.into_iter().enumerate() {
+        let lut = bake(model, 16, LUT_DEFAULT_SAMPLES);
+        let mut points: Vec<(f64, f64, [f64; 2])> = Vec::new();
+        for j in 0..16 {
+            for i in 0..16 {
+                points.push((DfgLut::centre(i, 16), DfgLut::centre(j, 16), lut.get(i, j)));
+            }
+        }
+        for (i, j) in [
+            (0, 0),
+            (1, 0),
+            (0, 1),
+            (0, 3),
+            (3, 0),
+            (0, 127),
+            (127, 0),
+            (127, 127),
+            (5, 9),
+            (64, 2),
+        ] {
+            let (nv, r) = (DfgLut::centre(i, 128), DfgLut::centre(j, 128));
+            let v =
+                refshade::ibl::dfg::<f64>(nv, refshade::Roughness(r), model, LUT_DEFAULT_SAMPLES);
+            points.push((nv, r, [v.x, v.y]));
+        }
+        for (nv, r, [scale, bias]) in points {
+            let (s, b) = common::dfg_quadrature(nv, r, m == 1);
+            let err = (scale - s).abs().max((bias - b).abs());
+            worst = worst.max(err);
+            assert!(
+                err <= 1e-4,
+                "{} n·v {nv} r {r}: ({scale}, {bias}) vs ({s}, {b})",
+                model.name()
+            );
+        }
+    }
+    println!("default LUT: max |error| {worst:.2e} against quadrature");
+}
+
+#[test]
+fn lut_layout_follows_spec() {
+    let n = 32;
+    let lut = bake(DfgModel::SchlickGgx, n, 1024);
+    assert_eq!(lut.texels.len(), n * n);
+    assert_eq!(DfgLut::centre(0, n), 0.5 / n as f64);
+    assert_eq!(DfgLut::centre(n - 1, n), 1.0 - 0.5 / n as f64);
+    let sum = |i, j| {
+        let [s, b] = lut.get(i, j);
+        s + b
+    };
+    // Row 0 is roughness ≈ 0: nearly a mirror, whose directional albedo at f0 = 1 is 1 (less
+    // the Schlick G of k = r²/2 at grazing n·v).
+    for i in 0..n {
+        assert!(
+            (sum(i, 0) - 1.0).abs() < 0.02,
+            "row 0 column {i}: {}",
+            sum(i, 0)
+        );
+    }
+    // Column n − 1 is n·v ≈ 1: no Fresnel boost, so bias ≈ 0 at low roughness ...
+    assert!(lut.get(n - 1, 0)[1] < 1e-6 && lut.get(n - 1, 0)[0] > 0.99);
+    // ... and column 0 is grazing: on the mirror row v·h = n·v, so bias / (scale + bias) is
+    // the Schlick weight (1 − n·v)⁵ ≈ 0.92.
+    let grazing = (1.0 - DfgLut::centre(0, n)).powi(5);
+    assert!(
+        (lut.get(0, 0)[1] / sum(0, 0) - grazing).abs() < 1e-3,
+        "{:?}",
+        lut.get(0, 0)
+    );
+    // The rough corner loses energy to the Schlick-GGX term.
+    assert!(sum(n - 1, n - 1) < 0.4);
+    // Each texel is the catalogue's dfg at its centre.
+    let v = refshade::ibl::dfg::<f64>(
+        DfgLut::centre(7, n),
+        refshade::Roughness(DfgLut::centre(20, n)),
+        DfgModel::SchlickGgx,
+        1024,
+    );
+    assert_eq!(lut.get(7, 20), [v.x, v.y]);
+}
+
+#[test]
+fn csv_export_has_specs_columns_and_round_trips() {
+    let lut = bake(DfgModel::HeightCorrelated, 4, 256);
+    let csv = lut.to_csv();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("i,j,n_dot_v,roughness,scale,bias"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 16);
+    for row in rows {
+        let (i, j) = (row[0] as usize, row[1] as usize);
+        assert_eq!(row[2], DfgLut::centre(i, 4));
+        assert_eq!(row[3], DfgLut::centre(j, 4));
+        assert_eq!([row[4], row[5]], lut.get(i, j));
+    }
+}
+
+#[test]
+fn bad_sizes_and_sample_counts_are_errors() {
+    assert!(DfgLut::bake(DfgModel::SchlickGgx, 0, 16, &|_| {}).is_err());
+    assert!(DfgLut::bake(DfgModel::SchlickGgx, 8, 0, &|_| {}).is_err());
+    assert!(DfgLut::bake(DfgModel::SchlickGgx, 100_000, 16, &|_| {}).is_err());
+}
