@@ -4,6 +4,7 @@
 pub mod brdf;
 pub mod catalogue;
 pub mod color;
+pub mod env;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod ibl;

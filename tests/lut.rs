@@ -120,3 +120,35 @@ fn bad_sizes_and_sample_counts_are_errors() {
     assert!(DfgLut::bake(DfgModel::SchlickGgx, 8, 0, &|_| {}).is_err());
     assert!(DfgLut::bake(DfgModel::SchlickGgx, 100_000, 16, &|_| {}).is_err());
 }
+
+#[test]
+fn multiscatter_compensation_passes_the_white_furnace() {
+    // f0 = 1 (a white metal): the single-scattering lobe's directional albedo E_ss, by
+    // quadrature, times the compensation 1 + f0 (1/E − 1) with E from the DFG term, and the
+    // IBL form FssEss + FmsEms, both stay within 2% of 1 for every roughness and n·v ≥ 0.1.
+    use glam::{DVec2, DVec3};
+    use refshade::ibl::{dfg, energy_compensation, multiscatter_ibl};
+    let mut worst: f64 = 0.0;
+    for nv in [0.1, 0.2, 0.4, 0.7, 1.0] {
+        for r in [0.0f64, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0] {
+            let alpha = (r * r).max(1e-4);
+            let e_ss = common::directional_albedo(nv, alpha, |c| {
+                common::d_ggx(c.n_dot_h, alpha) * common::v_correlated(c.n_dot_v, c.n_dot_l, alpha)
+            });
+            let lut = dfg::<f64>(nv, refshade::Roughness(r), DfgModel::HeightCorrelated, 4096);
+            let direct = e_ss * energy_compensation::<f64>(DVec3::ONE, lut.x + lut.y).x;
+            let ibl = multiscatter_ibl::<f64>(DVec3::ONE, DVec2::new(lut.x, lut.y)).x;
+            worst = worst.max((direct - 1.0).abs()).max((ibl - 1.0).abs());
+            assert!(
+                (direct - 1.0).abs() < 0.02,
+                "n·v {nv} r {r}: direct {direct}"
+            );
+            assert!((ibl - 1.0).abs() < 0.02, "n·v {nv} r {r}: IBL {ibl}");
+            // Without compensation the rough lobe loses far more than 2%.
+            if r >= 0.7 {
+                assert!(e_ss < 0.9, "n·v {nv} r {r}: E_ss {e_ss}");
+            }
+        }
+    }
+    println!("white furnace with compensation: max |albedo − 1| = {worst:.2e}");
+}

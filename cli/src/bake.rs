@@ -90,3 +90,113 @@ pub fn lut(args: &LutArgs) -> Result<(), Usage> {
     };
     written.map_err(|e| Usage(format!("cannot write {}: {e}", args.out.display())))
 }
+
+#[derive(Args)]
+pub struct PrefilterArgs {
+    /// The environment: an equirectangular .hdr or .exr file, builtin, or uniform:R,G,B.
+    #[arg(long, default_value = "builtin")]
+    env: String,
+    /// Texels per side of level 0's faces; each level halves it.
+    #[arg(long, default_value_t = 256)]
+    size: usize,
+    /// Levels: the mirror level and levels - 1 blurred ones.
+    #[arg(long, default_value_t = 6)]
+    levels: usize,
+    /// GGX samples per texel.
+    #[arg(long, default_value_t = refshade::env::PREFILTER_DEFAULT_SAMPLES)]
+    samples: u32,
+    /// Directory for level_<l>.exr and sh9.json.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the levels' statistics, the SH coefficients and diffuse_up as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+fn source(spec: &str) -> Result<refshade::env::Source, Usage> {
+    match refshade::env::Source::parse(spec) {
+        Some(parsed) => parsed.map_err(|e| Usage(e.to_string())),
+        None => refshade::env::load(Path::new(spec))
+            .map(refshade::env::Source::Image)
+            .map_err(|e| Usage(e.to_string())),
+    }
+}
+
+fn write_cube(cube: &refshade::env::Cube, path: &Path) -> Result<(), Usage> {
+    let n = cube.size as u32;
+    let image = image::Rgb32FImage::from_fn(n, 6 * n, |x, y| {
+        image::Rgb(cube.faces[(y / n) as usize][((y % n) * n + x) as usize])
+    });
+    image
+        .save(path)
+        .map_err(|e| Usage(format!("cannot write {}: {e}", path.display())))
+}
+
+pub fn prefilter(args: &PrefilterArgs) -> Result<(), Usage> {
+    if args.size == 0 || args.size > 4096 {
+        return Err(Usage(format!(
+            "--size must be in [1, 4096], got {}",
+            args.size
+        )));
+    }
+    let env = source(&args.env)?;
+    let cube = env.to_cube(args.size);
+    let total = refshade::env::prefilter_texels(args.size, args.levels);
+    let levels = refshade::env::prefilter(
+        &cube,
+        args.levels,
+        args.samples,
+        &progress(total, "prefiltered texels"),
+    )
+    .map_err(|e| Usage(e.to_string()))?;
+    let sh = refshade::env::project_sh9(&levels[0]);
+    let up =
+        refshade::env::sh9_irradiance_at(&sh, glam::DVec3::Y).map(|e| e / std::f64::consts::PI);
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Usage(format!("cannot create {}: {e}", dir.display())))?;
+        for (l, level) in levels.iter().enumerate() {
+            write_cube(level, &dir.join(format!("level_{l}.exr")))?;
+        }
+        let sh_json = serde_json::json!({"order": "L00, L1-1, L10, L11, L2-2, L2-1, L20, L21, L22", "sh9": sh});
+        std::fs::write(dir.join("sh9.json"), sh_json.to_string()).map_err(|e| {
+            Usage(format!(
+                "cannot write {}: {e}",
+                dir.join("sh9.json").display()
+            ))
+        })?;
+    }
+    let stats: Vec<serde_json::Value> = levels
+        .iter()
+        .enumerate()
+        .map(|(l, level)| {
+            let (min, max, mean) = level.stats();
+            serde_json::json!({
+                "level": l,
+                "roughness": refshade::env::level_roughness(l, args.levels),
+                "size": level.size,
+                "min": min,
+                "max": max,
+                "mean": mean,
+            })
+        })
+        .collect();
+    if args.json {
+        println!(
+            "{}",
+            serde_json::json!({"levels": stats, "sh9": sh, "diffuse_up": up})
+        );
+    } else {
+        for s in &stats {
+            println!(
+                "level {} roughness {:.3} size {}: mean {}",
+                s["level"],
+                s["roughness"].as_f64().unwrap_or(0.0),
+                s["size"],
+                s["mean"]
+            );
+        }
+        println!("diffuse_up {up:?}");
+    }
+    Ok(())
+}

@@ -42,6 +42,10 @@ enum Command {
     /// Bake the split-sum DFG LUT (SPEC.md's layout) to FILE: .csv, .exr (RGB32F: R scale,
     /// G bias, B 0) or .png (16-bit RGB, the same channels).
     Lut(bake::LutArgs),
+    /// Prefilter an HDR environment into GGX roughness levels and project its irradiance onto
+    /// nine SH coefficients; write one OpenEXR cube per level (the six faces +X, -X, +Y, -Y,
+    /// +Z, -Z stacked top to bottom) and sh9.json to --out.
+    Prefilter(bake::PrefilterArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
         /// Print the catalogue as README.md's Markdown table instead.
@@ -92,6 +96,7 @@ fn main() -> ExitCode {
         Command::Eval { words } => eval(&words),
         Command::Check(args) => return check::run(&args),
         Command::Lut(args) => bake::lut(&args),
+        Command::Prefilter(args) => bake::prefilter(&args),
         Command::List { markdown } => {
             print!(
                 "{}",

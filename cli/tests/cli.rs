@@ -250,26 +250,56 @@ fn help_and_version_exit_0() {
 fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
     let dir = std::env::temp_dir().join(format!("refshade-lut-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (model, ext) in [("schlick-ggx", "csv"), ("height-correlated", "exr"), ("schlick-ggx", "png")] {
+    for (model, ext) in [
+        ("schlick-ggx", "csv"),
+        ("height-correlated", "exr"),
+        ("schlick-ggx", "png"),
+    ] {
         let path = dir.join(format!("lut.{ext}"));
-        let out = refshade(&["lut", "--model", model, "--size", "8", "--samples", "256", "--out", path.to_str().unwrap()]);
-        assert!(out.status.success(), "{ext}: {}", String::from_utf8_lossy(&out.stderr));
+        let out = refshade(&[
+            "lut",
+            "--model",
+            model,
+            "--size",
+            "8",
+            "--samples",
+            "256",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
+        assert!(
+            out.status.success(),
+            "{ext}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         assert!(std::fs::metadata(&path).unwrap().len() > 0);
     }
     let csv = std::fs::read_to_string(dir.join("lut.csv")).unwrap();
     assert_eq!(csv.lines().count(), 65);
     assert!(csv.starts_with("i,j,n_dot_v,roughness,scale,bias\n"));
     let bad: &[(&[&str], &str)] = &[
-        (&["lut", "--model", "ggx", "--out", "x.csv"], "unknown model 'ggx'"),
+        (
+            &["lut", "--model", "ggx", "--out", "x.csv"],
+            "unknown model 'ggx'",
+        ),
         (&["lut", "--out", "x.txt"], "unknown output format"),
-        (&["lut", "--size", "0", "--out", "x.csv"], "LUT size must be in [1, 4096]"),
-        (&["lut", "--samples", "0", "--out", "x.csv"], "samples must be in"),
+        (
+            &["lut", "--size", "0", "--out", "x.csv"],
+            "LUT size must be in [1, 4096]",
+        ),
+        (
+            &["lut", "--samples", "0", "--out", "x.csv"],
+            "samples must be in",
+        ),
     ];
     for (args, expected) in bad {
         let out = refshade(args);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
-        assert!(stderr.contains(expected) && stderr.lines().count() == 1, "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.lines().count() == 1,
+            "{args:?}: {stderr}"
+        );
     }
     std::fs::remove_dir_all(dir).ok();
 }

@@ -1,0 +1,597 @@
+//! HDR environments for image-based lighting: equirectangular images, cube maps with the face
+//! order and orientation of WebGPU and Vulkan, the built-in procedural sky, GGX prefiltering
+//! into roughness levels, and nine-coefficient spherical-harmonic irradiance.
+//!
+//! Directions are right-handed with +Y up. Cube faces are in the order +X, −X, +Y, −Y, +Z, −Z
+//! (array layers 0 to 5 of a WebGPU or Vulkan cube texture); texel (x, y) of a face has
+//! y = 0 at the top, and its centre direction is that of the Vulkan specification's
+//! cube-map face selection (§16.5.4), so a face written here can be uploaded as it is.
+//! Equirectangular images map u = 0.5 + atan2(x, −z) / 2π across and v = acos(y) / π down
+//! (the top row is +Y; the centre column looks along −Z).
+
+use core::f64::consts::PI;
+use std::fmt;
+
+use glam::{DVec2, DVec3};
+
+use crate::ibl::{hammersley, importance_sample_ggx, roughness_to_lod, sh9_basis, sh9_irradiance};
+use crate::real::{Alpha, Roughness};
+
+/// Linear RGB radiance.
+pub type Rgb = [f32; 3];
+
+/// Why an environment could not be had.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum EnvError {
+    /// The file could not be read (missing, unreadable).
+    Read {
+        /// The file.
+        path: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The file was read but is not a valid `.hdr` or `.exr` image (malformed, truncated).
+    Decode {
+        /// The file.
+        path: String,
+        /// The decoder's reason.
+        reason: String,
+    },
+    /// An environment specification that is neither `builtin`, `uniform:R,G,B` nor a file.
+    Spec(String),
+    /// A size or level count out of range.
+    Size(String),
+}
+
+impl fmt::Display for EnvError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EnvError::Read { path, reason } => {
+                write!(f, "cannot read environment {path}: {reason}")
+            }
+            EnvError::Decode { path, reason } => write!(
+                f,
+                "environment {path} is not a valid .hdr or .exr image: {reason}"
+            ),
+            EnvError::Spec(s) => write!(f, "{s}"),
+            EnvError::Size(s) => write!(f, "{s}"),
+        }
+    }
+}
+
+impl std::error::Error for EnvError {}
+
+/// An equirectangular HDR image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Equirect {
+    /// Pixels across.
+    pub width: usize,
+    /// Pixels down.
+    pub height: usize,
+    /// Row-major linear RGB, top row first.
+    pub pixels: Vec<Rgb>,
+}
+
+impl Equirect {
+    /// The direction at image coordinates (u, v) ∈ [0, 1]².
+    pub fn direction(u: f64, v: f64) -> DVec3 {
+        let phi = (u - 0.5) * 2.0 * PI;
+        let theta = v * PI;
+        DVec3::new(
+            theta.sin() * phi.sin(),
+            theta.cos(),
+            -theta.sin() * phi.cos(),
+        )
+    }
+
+    /// Image coordinates (u, v) of a direction (any length but zero).
+    pub fn coordinates(d: DVec3) -> DVec2 {
+        let d = d.normalize_or(DVec3::Y);
+        DVec2::new(
+            0.5 + d.x.atan2(-d.z) / (2.0 * PI),
+            d.y.clamp(-1.0, 1.0).acos() / PI,
+        )
+    }
+
+    /// Bilinear radiance towards `d`: wrapping across, clamped at the poles.
+    pub fn sample(&self, d: DVec3) -> Rgb {
+        let uv = Self::coordinates(d);
+        let fx = uv.x * self.width as f64 - 0.5;
+        let fy = (uv.y * self.height as f64 - 0.5).clamp(0.0, (self.height - 1) as f64);
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (tx, ty) = ((fx - x0) as f32, (fy - y0) as f32);
+        let w = self.width as i64;
+        let at = |x: f64, y: f64| {
+            let xi = (x as i64).rem_euclid(w) as usize;
+            let yi = (y as usize).min(self.height - 1);
+            self.pixels[yi * self.width + xi]
+        };
+        let lerp = |a: Rgb, b: Rgb, t: f32| {
+            [
+                a[0] + (b[0] - a[0]) * t,
+                a[1] + (b[1] - a[1]) * t,
+                a[2] + (b[2] - a[2]) * t,
+            ]
+        };
+        lerp(
+            lerp(at(x0, y0), at(x0 + 1.0, y0), tx),
+            lerp(at(x0, y0 + 1.0), at(x0 + 1.0, y0 + 1.0), tx),
+            ty,
+        )
+    }
+
+    /// The image of a cube map, `width` × `width / 2`, by bilinear cube sampling.
+    pub fn from_cube(cube: &Cube, width: usize) -> Equirect {
+        let height = (width / 2).max(1);
+        let mut pixels = Vec::with_capacity(width * height);
+        for y in 0..height {
+            for x in 0..width {
+                let d = Self::direction(
+                    (x as f64 + 0.5) / width as f64,
+                    (y as f64 + 0.5) / height as f64,
+                );
+                pixels.push(cube.sample(d));
+            }
+        }
+        Equirect {
+            width,
+            height,
+            pixels,
+        }
+    }
+}
+
+/// A cube map: six square faces of `size` × `size` texels, in the order +X, −X, +Y, −Y, +Z, −Z.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cube {
+    /// Texels per side of a face.
+    pub size: usize,
+    /// Row-major linear RGB per face, top row first.
+    pub faces: [Vec<Rgb>; 6],
+}
+
+/// The unit direction through face coordinates (sc, tc) ∈ [−1, 1]² of `face` (Vulkan's table,
+/// inverted). Values outside [−1, 1] continue the face's plane.
+pub fn face_direction(face: usize, sc: f64, tc: f64) -> DVec3 {
+    let d = match face {
+        0 => DVec3::new(1.0, -tc, -sc),
+        1 => DVec3::new(-1.0, -tc, sc),
+        2 => DVec3::new(sc, 1.0, tc),
+        3 => DVec3::new(sc, -1.0, -tc),
+        4 => DVec3::new(sc, -tc, 1.0),
+        _ => DVec3::new(-sc, -tc, -1.0),
+    };
+    d.normalize()
+}
+
+/// The face of a direction and its coordinates (sc, tc) ∈ [−1, 1]² (Vulkan's selection).
+pub fn face_of(d: DVec3) -> (usize, f64, f64) {
+    let a = d.abs();
+    if a.x >= a.y && a.x >= a.z {
+        if d.x >= 0.0 {
+            (0, -d.z / a.x, -d.y / a.x)
+        } else {
+            (1, d.z / a.x, -d.y / a.x)
+        }
+    } else if a.y >= a.z {
+        if d.y >= 0.0 {
+            (2, d.x / a.y, d.z / a.y)
+        } else {
+            (3, d.x / a.y, -d.z / a.y)
+        }
+    } else if d.z >= 0.0 {
+        (4, d.x / a.z, -d.y / a.z)
+    } else {
+        (5, -d.x / a.z, -d.y / a.z)
+    }
+}
+
+/// The solid angle of the square [x0, x1] × [y0, y1] of a face at unit distance.
+fn square_solid_angle(x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {
+    let area = |x: f64, y: f64| (x * y).atan2((x * x + y * y + 1.0).sqrt());
+    area(x1, y1) - area(x0, y1) - area(x1, y0) + area(x0, y0)
+}
+
+impl Cube {
+    /// A cube whose texel centres take `radiance` of their direction.
+    pub fn from_fn(size: usize, radiance: impl Fn(DVec3) -> Rgb + Sync) -> Cube {
+        let faces: Vec<Vec<Rgb>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..6)
+                .map(|face| {
+                    let radiance = &radiance;
+                    scope.spawn(move || {
+                        (0..size * size)
+                            .map(|k| {
+                                radiance(Self::texel_direction(size, face, k % size, k / size))
+                            })
+                            .collect()
+                    })
+                })
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().expect("a cube face thread panicked"))
+                .collect()
+        });
+        Cube {
+            size,
+            faces: faces.try_into().expect("six faces"),
+        }
+    }
+
+    /// The cube of an equirectangular image, bilinear.
+    pub fn from_equirect(image: &Equirect, size: usize) -> Cube {
+        Cube::from_fn(size, |d| image.sample(d))
+    }
+
+    /// The direction through the centre of texel (x, y) of `face`.
+    pub fn texel_direction(size: usize, face: usize, x: usize, y: usize) -> DVec3 {
+        let s = size as f64;
+        face_direction(
+            face,
+            2.0 * (x as f64 + 0.5) / s - 1.0,
+            2.0 * (y as f64 + 0.5) / s - 1.0,
+        )
+    }
+
+    /// The exact solid angle of texel (x, y) of any face.
+    pub fn texel_solid_angle(size: usize, x: usize, y: usize) -> f64 {
+        let s = size as f64;
+        let c = |i: usize| 2.0 * i as f64 / s - 1.0;
+        square_solid_angle(c(x), c(y), c(x + 1), c(y + 1))
+    }
+
+    /// The texel nearest to a direction.
+    pub fn fetch(&self, d: DVec3) -> Rgb {
+        let (face, sc, tc) = face_of(d);
+        let s = self.size as f64;
+        let x = (((sc + 1.0) * 0.5 * s) as usize).min(self.size - 1);
+        let y = (((tc + 1.0) * 0.5 * s) as usize).min(self.size - 1);
+        self.faces[face][y * self.size + x]
+    }
+
+    /// Bilinear radiance towards `d`, without seams: a tap that falls off its face is taken
+    /// from the neighbouring face, through the direction of that tap's texel centre.
+    pub fn sample(&self, d: DVec3) -> Rgb {
+        let (face, sc, tc) = face_of(d);
+        let s = self.size as f64;
+        let fx = (sc + 1.0) * 0.5 * s - 0.5;
+        let fy = (tc + 1.0) * 0.5 * s - 0.5;
+        let (x0, y0) = (fx.floor(), fy.floor());
+        let (tx, ty) = ((fx - x0) as f32, (fy - y0) as f32);
+        let tap = |x: f64, y: f64| {
+            if x >= 0.0 && y >= 0.0 && x < s && y < s {
+                self.faces[face][y as usize * self.size + x as usize]
+            } else {
+                self.fetch(face_direction(
+                    face,
+                    2.0 * (x + 0.5) / s - 1.0,
+                    2.0 * (y + 0.5) / s - 1.0,
+                ))
+            }
+        };
+        let lerp = |a: Rgb, b: Rgb, t: f32| {
+            [
+                a[0] + (b[0] - a[0]) * t,
+                a[1] + (b[1] - a[1]) * t,
+                a[2] + (b[2] - a[2]) * t,
+            ]
+        };
+        lerp(
+            lerp(tap(x0, y0), tap(x0 + 1.0, y0), tx),
+            lerp(tap(x0, y0 + 1.0), tap(x0 + 1.0, y0 + 1.0), tx),
+            ty,
+        )
+    }
+
+    /// Half the size, each texel the mean of four (the next mip level); a 1-texel cube stays.
+    pub fn downsample(&self) -> Cube {
+        if self.size == 1 {
+            return self.clone();
+        }
+        let n = self.size / 2;
+        let faces = self.faces.clone().map(|face| {
+            let mut out = Vec::with_capacity(n * n);
+            for y in 0..n {
+                for x in 0..n {
+                    let mut sum = [0.0f32; 3];
+                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                        let t = face[(2 * y + dy) * self.size + 2 * x + dx];
+                        for c in 0..3 {
+                            sum[c] += t[c] * 0.25;
+                        }
+                    }
+                    out.push(sum);
+                }
+            }
+            out
+        });
+        Cube { size: n, faces }
+    }
+
+    /// Every texel with its direction and solid angle.
+    pub fn texels(&self) -> impl Iterator<Item = (DVec3, f64, Rgb)> + '_ {
+        (0..6).flat_map(move |face| {
+            (0..self.size * self.size).map(move |k| {
+                let (x, y) = (k % self.size, k / self.size);
+                (
+                    Self::texel_direction(self.size, face, x, y),
+                    Self::texel_solid_angle(self.size, x, y),
+                    self.faces[face][k],
+                )
+            })
+        })
+    }
+
+    /// Per-channel minimum, maximum and solid-angle-weighted mean.
+    pub fn stats(&self) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let (mut lo, mut hi, mut sum) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0.0; 3]);
+        let mut total = 0.0;
+        for (_, w, t) in self.texels() {
+            for c in 0..3 {
+                lo[c] = lo[c].min(t[c] as f64);
+                hi[c] = hi[c].max(t[c] as f64);
+                sum[c] += t[c] as f64 * w;
+            }
+            total += w;
+        }
+        (lo, hi, sum.map(|s| s / total))
+    }
+}
+
+/// Radiance of the built-in environment: a sky from a pale horizon to a deep zenith, a sun of
+/// radiance 1000 (a disc of 1.5° radius at 35° elevation, large enough for a 128-texel cube to
+/// see, with a soft glow), and a warm grey ground.
+pub fn builtin_sky(d: DVec3) -> Rgb {
+    let d = d.normalize_or(DVec3::Y);
+    let sun = DVec3::new(0.3, 0.57, -0.76).normalize();
+    let cos_sun = d.dot(sun);
+    let disc = if cos_sun > (1.5f64).to_radians().cos() {
+        1000.0
+    } else {
+        0.0
+    };
+    let glow = 8.0 * ((cos_sun - 1.0) * 40.0).exp();
+    let rgb = if d.y >= 0.0 {
+        let t = d.y.sqrt();
+        let horizon = DVec3::new(1.6, 1.7, 1.9);
+        let zenith = DVec3::new(0.35, 0.6, 1.4);
+        horizon * (1.0 - t) + zenith * t + DVec3::new(1.0, 0.9, 0.7) * (glow + disc)
+    } else {
+        let t = (-d.y).min(1.0);
+        DVec3::new(0.35, 0.3, 0.25) * (1.0 - 0.5 * t) + DVec3::splat(1.6 * (1.0 - t).powi(8) * 0.2)
+    };
+    [rgb.x as f32, rgb.y as f32, rgb.z as f32]
+}
+
+/// An environment to light with.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// The built-in procedural sky ([`builtin_sky`]).
+    Builtin,
+    /// A constant radiance.
+    Uniform(Rgb),
+    /// An equirectangular image.
+    Image(Equirect),
+}
+
+impl Source {
+    /// Radiance towards `d`.
+    pub fn radiance(&self, d: DVec3) -> Rgb {
+        match self {
+            Source::Builtin => builtin_sky(d),
+            Source::Uniform(c) => *c,
+            Source::Image(e) => e.sample(d),
+        }
+    }
+
+    /// The environment as a cube map of `size`.
+    pub fn to_cube(&self, size: usize) -> Cube {
+        Cube::from_fn(size, |d| self.radiance(d))
+    }
+
+    /// `builtin`, `uniform:R,G,B` (each ≥ 0 and finite); a file needs [`load`] (feature `io`).
+    pub fn parse(spec: &str) -> Option<Result<Source, EnvError>> {
+        if spec == "builtin" {
+            return Some(Ok(Source::Builtin));
+        }
+        let rgb = spec.strip_prefix("uniform:")?;
+        let parts: Vec<Option<f32>> = rgb
+            .split(',')
+            .map(|p| {
+                p.trim()
+                    .parse::<f32>()
+                    .ok()
+                    .filter(|v| v.is_finite() && *v >= 0.0)
+            })
+            .collect();
+        Some(match parts.as_slice() {
+            [Some(r), Some(g), Some(b)] => Ok(Source::Uniform([*r, *g, *b])),
+            _ => Err(EnvError::Spec(format!(
+                "expected uniform:R,G,B with three finite numbers >= 0, got '{spec}'"
+            ))),
+        })
+    }
+}
+
+/// Loads an equirectangular Radiance `.hdr` or OpenEXR file.
+#[cfg(feature = "io")]
+pub fn load(path: &std::path::Path) -> Result<Equirect, EnvError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| EnvError::Read {
+        path: name.clone(),
+        reason: e.to_string(),
+    })?;
+    let format = image::ImageFormat::from_path(path)
+        .ok()
+        .filter(|f| matches!(f, image::ImageFormat::Hdr | image::ImageFormat::OpenExr))
+        .ok_or_else(|| EnvError::Decode {
+            path: name.clone(),
+            reason: "expected a .hdr or .exr file".into(),
+        })?;
+    let decoded = image::load_from_memory_with_format(&bytes, format)
+        .map_err(|e| EnvError::Decode {
+            path: name.clone(),
+            reason: e.to_string(),
+        })?
+        .into_rgb32f();
+    let (width, height) = (decoded.width() as usize, decoded.height() as usize);
+    if width == 0 || height == 0 {
+        return Err(EnvError::Decode {
+            path: name,
+            reason: "the image is empty".into(),
+        });
+    }
+    let pixels = decoded
+        .pixels()
+        .map(|p| p.0.map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 }))
+        .collect();
+    Ok(Equirect {
+        width,
+        height,
+        pixels,
+    })
+}
+
+/// The roughness of prefiltered level `level` of `levels`: the inverse of
+/// [`roughness_to_lod`], so that `roughness_to_lod(level_roughness(l, n), n) == l`.
+pub fn level_roughness(level: usize, levels: usize) -> f64 {
+    if levels <= 1 {
+        0.0
+    } else {
+        level as f64 / (levels - 1) as f64
+    }
+}
+
+/// Default samples per prefiltered texel.
+pub const PREFILTER_DEFAULT_SAMPLES: u32 = 256;
+
+/// GGX-prefiltered copies of `env` for `levels` roughness levels [Karis 2013]: level 0 is the
+/// environment itself, level l has half the size of the one before and roughness
+/// [`level_roughness`]. Each texel is the n·l-weighted mean of `samples` GGX samples around
+/// its direction (n = v = r), each read from the source mip whose texel solid angle matches
+/// the sample's (Colbert and Křivánek 2007), which keeps a bright texel from turning into
+/// fireflies. `progress` is called with the texels finished so far.
+pub fn prefilter(
+    env: &Cube,
+    levels: usize,
+    samples: u32,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<Vec<Cube>, EnvError> {
+    if levels == 0 || levels > 16 || samples == 0 {
+        return Err(EnvError::Size(format!(
+            "levels must be in [1, 16] and samples at least 1, got {levels} and {samples}"
+        )));
+    }
+    let mut mips = vec![env.clone()];
+    while mips.last().unwrap().size > 1 {
+        let next = mips.last().unwrap().downsample();
+        mips.push(next);
+    }
+    let texel_solid_angle = 4.0 * PI / (6.0 * (env.size * env.size) as f64);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let mut out = vec![env.clone()];
+    for level in 1..levels {
+        let size = (env.size >> level).max(1);
+        let roughness = Roughness(level_roughness(level, levels));
+        debug_assert_eq!(roughness_to_lod(roughness, levels as u32), level as f64);
+        let alpha = Alpha(roughness.alpha().0.max(1e-4));
+        let mips = &mips;
+        let done = &done;
+        let cube = Cube::from_fn(size, |n| {
+            let up = if n.y.abs() < 0.999 {
+                DVec3::Y
+            } else {
+                DVec3::X
+            };
+            let t = up.cross(n).normalize();
+            let b = n.cross(t);
+            let (mut sum, mut weight) = ([0.0f64; 3], 0.0);
+            for i in 0..samples {
+                let xi = hammersley::<f64>(i, samples) + DVec2::splat(0.5 / samples as f64);
+                let h_t = importance_sample_ggx::<f64>(xi, alpha);
+                let h = t * h_t.x + b * h_t.y + n * h_t.z;
+                let n_dot_h = h_t.z;
+                let l = h * (2.0 * n_dot_h) - n;
+                let n_dot_l = n.dot(l);
+                if n_dot_l <= 0.0 {
+                    continue;
+                }
+                // pdf(l) = D (n·h) / (4 v·h) = D / 4 with v = n.
+                let pdf = crate::brdf::d_ggx(n_dot_h, alpha) / 4.0;
+                let sample_solid_angle = 1.0 / (samples as f64 * pdf);
+                let mip = (0.5 * (sample_solid_angle / texel_solid_angle).log2() + 1.0)
+                    .clamp(0.0, (mips.len() - 1) as f64);
+                let c = trilinear(mips, l, mip);
+                for k in 0..3 {
+                    sum[k] += c[k] as f64 * n_dot_l;
+                }
+                weight += n_dot_l;
+            }
+            let n_done = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if n_done.is_multiple_of(4096) {
+                progress(n_done);
+            }
+            sum.map(|s| (s / weight.max(f64::MIN_POSITIVE)) as f32)
+        });
+        out.push(cube);
+    }
+    progress(done.load(std::sync::atomic::Ordering::Relaxed));
+    Ok(out)
+}
+
+/// Texels the prefilter computes for an environment of `size` and `levels`.
+pub fn prefilter_texels(size: usize, levels: usize) -> usize {
+    (1..levels).map(|l| 6 * ((size >> l).max(1)).pow(2)).sum()
+}
+
+fn trilinear(mips: &[Cube], d: DVec3, mip: f64) -> Rgb {
+    let lo = mip.floor() as usize;
+    let hi = (lo + 1).min(mips.len() - 1);
+    let t = (mip - lo as f64) as f32;
+    let (a, b) = (mips[lo].sample(d), mips[hi].sample(d));
+    [
+        a[0] + (b[0] - a[0]) * t,
+        a[1] + (b[1] - a[1]) * t,
+        a[2] + (b[2] - a[2]) * t,
+    ]
+}
+
+/// The nine SH coefficients of a cube's radiance, ∫ L(ω) Y_k(ω) dω with exact texel solid
+/// angles, in the order of [`sh9_irradiance`].
+pub fn project_sh9(cube: &Cube) -> [[f64; 3]; 9] {
+    let mut c = [[0.0f64; 3]; 9];
+    for (d, w, t) in cube.texels() {
+        let y = sh9_basis::<f64>(d);
+        for k in 0..9 {
+            for ch in 0..3 {
+                c[k][ch] += t[ch] as f64 * y[k] * w;
+            }
+        }
+    }
+    c
+}
+
+/// Irradiance E(n) from nine SH coefficients ([`sh9_irradiance`] in `f64`).
+pub fn sh9_irradiance_at(c: &[[f64; 3]; 9], n: DVec3) -> [f64; 3] {
+    let v: Vec<DVec3> = c.iter().map(|k| DVec3::from_array(*k)).collect();
+    sh9_irradiance::<f64>(n, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]).to_array()
+}
+
+/// The cosine-convolved irradiance cube, E(n) = Σ L(ω) max(0, n·ω) Ω over every texel of
+/// `source` (brute force, for comparison with the SH evaluation).
+pub fn irradiance_cube(source: &Cube, size: usize) -> Cube {
+    let texels: Vec<(DVec3, f64, Rgb)> = source.texels().collect();
+    Cube::from_fn(size, |n| {
+        let mut e = [0.0f64; 3];
+        for (d, w, t) in &texels {
+            let c = n.dot(*d);
+            if c > 0.0 {
+                for k in 0..3 {
+                    e[k] += t[k] as f64 * c * w;
+                }
+            }
+        }
+        e.map(|x| x as f32)
+    })
+}

@@ -1,0 +1,283 @@
+//! Environments: cube-map orientation and seams, the equirectangular round trip, the
+//! prefilter (constant, firefly-free, energy-keeping), SH projection and irradiance, and
+//! the typed errors of bad files.
+
+use std::f64::consts::PI;
+
+use glam::DVec3;
+use refshade::env::{self, face_direction, face_of, Cube, Equirect, Source};
+use refshade::Roughness;
+
+fn smooth(d: DVec3) -> [f32; 3] {
+    let v = 1.0 + 0.5 * d.y + 0.3 * d.x - 0.2 * d.z * d.x;
+    [v as f32, (2.0 * v) as f32, 0.5]
+}
+
+#[test]
+fn cube_faces_follow_webgpu_and_vulkan() {
+    // Face order +X, −X, +Y, −Y, +Z, −Z; texel (0, 0) is the top-left as Vulkan samples it.
+    let axes = [
+        DVec3::X,
+        -DVec3::X,
+        DVec3::Y,
+        -DVec3::Y,
+        DVec3::Z,
+        -DVec3::Z,
+    ];
+    for (f, axis) in axes.iter().enumerate() {
+        assert!((face_direction(f, 0.0, 0.0) - *axis).length() < 1e-15);
+        for (sc, tc) in [(-0.9, 0.3), (0.5, -0.7), (0.0, 0.99)] {
+            let (g, s, t) = face_of(face_direction(f, sc, tc));
+            assert_eq!(g, f);
+            assert!((s - sc).abs() < 1e-12 && (t - tc).abs() < 1e-12);
+        }
+    }
+    let corner = |f: usize| Cube::texel_direction(2, f, 0, 0);
+    let sign = |d: DVec3| (d.x.signum(), d.y.signum(), d.z.signum());
+    // Vulkan §16.5.4: +X face has s along −z, t along −y; +Y: s along +x, t along +z; +Z: s along +x, t along −y.
+    assert_eq!(sign(corner(0)), (1.0, 1.0, 1.0));
+    assert_eq!(sign(corner(1)), (-1.0, 1.0, -1.0));
+    assert_eq!(sign(corner(2)), (-1.0, 1.0, -1.0));
+    assert_eq!(sign(corner(3)), (-1.0, -1.0, 1.0));
+    assert_eq!(sign(corner(4)), (-1.0, 1.0, 1.0));
+    assert_eq!(sign(corner(5)), (1.0, 1.0, -1.0));
+    let total: f64 = Cube::from_fn(16, |_| [1.0; 3])
+        .texels()
+        .map(|(_, w, _)| w)
+        .sum();
+    assert!((total - 4.0 * PI).abs() < 1e-12);
+}
+
+#[test]
+fn cube_sampling_has_no_seams_and_round_trips_through_equirect() {
+    let cube = Cube::from_fn(64, smooth);
+    // Just either side of every edge and corner the bilinear sample is continuous.
+    let mut worst_seam = 0.0f32;
+    for f in 0..6 {
+        // Along every edge, short of the corners (where three faces meet and a bilinear
+        // footprint has no square shape).
+        for k in 1..32 {
+            let t = -0.95 + 1.9 * k as f64 / 32.0;
+            for (sc, tc) in [(1.0, t), (-1.0, t), (t, 1.0), (t, -1.0)] {
+                let d = face_direction(f, sc, tc);
+                let side = d.cross(DVec3::new(0.3, 0.7, 0.2)).normalize() * 1e-6;
+                let (a, b) = (cube.sample(d + side), cube.sample(d - side));
+                worst_seam = worst_seam.max((a[0] - b[0]).abs().max((a[1] - b[1]).abs()));
+            }
+        }
+    }
+    assert!(worst_seam < 1e-4, "seam {worst_seam}");
+    let image = Equirect::from_cube(&cube, 256);
+    let back = Cube::from_equirect(&image, 32);
+    for (d, _, t) in back.texels() {
+        let want = smooth(d);
+        assert!(
+            (t[0] - want[0]).abs() < 2e-3 && (t[1] - want[1]).abs() < 4e-3,
+            "{d}: {t:?} vs {want:?}"
+        );
+    }
+    // The equirectangular convention: the top row is +Y, the centre column looks along −Z.
+    assert!((Equirect::direction(0.5, 0.5) - DVec3::new(0.0, 0.0, -1.0)).length() < 1e-12);
+    assert!((Equirect::direction(0.3, 0.0) - DVec3::Y).length() < 1e-12);
+}
+
+#[test]
+fn uniform_environment_prefilters_to_itself_and_irradiates_pi_l() {
+    let l = [1.5f32, 0.25, 3.0];
+    let cube = Source::Uniform(l).to_cube(32);
+    let levels = env::prefilter(&cube, 6, 64, &|_| {}).unwrap();
+    assert_eq!(levels.len(), 6);
+    for (k, level) in levels.iter().enumerate() {
+        assert_eq!(level.size, (32 >> k).max(1));
+        for (_, _, t) in level.texels() {
+            for c in 0..3 {
+                assert!((t[c] - l[c]).abs() <= 1e-6 * l[c], "level {k}: {t:?}");
+            }
+        }
+    }
+    let sh = env::project_sh9(&cube);
+    for n in [DVec3::Y, DVec3::new(0.6, 0.0, -0.8), -DVec3::Z] {
+        let e = env::sh9_irradiance_at(&sh, n);
+        for c in 0..3 {
+            assert!((e[c] - PI * l[c] as f64).abs() < 1e-9, "{n}: {e:?}");
+        }
+    }
+}
+
+/// The largest ratio of a texel to the brightest of its eight neighbours, over the faces'
+/// interiors: an isolated firefly makes it large, a smooth blob keeps it near 1.
+fn worst_isolation(level: &Cube) -> f32 {
+    let n = level.size;
+    let mut worst = 0.0f32;
+    for face in &level.faces {
+        for y in 1..n.saturating_sub(1) {
+            for x in 1..n - 1 {
+                let mut brightest = 0.0f32;
+                for (dx, dy) in [
+                    (-1i64, -1i64),
+                    (0, -1),
+                    (1, -1),
+                    (-1, 0),
+                    (1, 0),
+                    (-1, 1),
+                    (0, 1),
+                    (1, 1),
+                ] {
+                    brightest = brightest
+                        .max(face[((y as i64 + dy) as usize) * n + (x as i64 + dx) as usize][0]);
+                }
+                worst = worst.max(face[y * n + x][0] / brightest.max(1e-6));
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn a_bright_texel_spreads_smoothly_and_keeps_its_energy() {
+    let mut cube = Cube::from_fn(32, |_| [0.01; 3]);
+    cube.faces[4][16 * 32 + 11] = [5000.0; 3];
+    let levels = env::prefilter(&cube, 6, 2048, &|_| {}).unwrap();
+    let energy = |c: &Cube| c.stats().2[0];
+    let total = energy(&levels[0]);
+    let ratios: Vec<f64> = levels.iter().map(|l| energy(l) / total).collect();
+    let isolation: Vec<f32> = levels.iter().map(worst_isolation).collect();
+    println!("energy of each level / the environment's: {ratios:.4?}; isolation: {isolation:.2?}");
+    for k in 1..levels.len() {
+        // Energy: the solid-angle mean of each level of at least 4 texels a side stays within
+        // 5% of the environment's (a 1- or 2-texel level samples its own lobe too coarsely).
+        if levels[k].size >= 4 {
+            assert!(
+                (ratios[k] - 1.0).abs() < 0.05,
+                "level {k}: energy ratio {}",
+                ratios[k]
+            );
+        }
+        // No fireflies: no texel stands out from its brightest neighbour by more than 4×. (At
+        // level 1 the true lobe is narrower than a texel and its peak stands 2.8× above its
+        // neighbours; undersampled fireflies stand out by orders of magnitude.)
+        assert!(
+            isolation[k] < 4.0,
+            "level {k}: a texel {}× its brightest neighbour",
+            isolation[k]
+        );
+    }
+}
+
+#[test]
+fn a_smooth_environment_keeps_its_energy_at_every_level() {
+    let levels = env::prefilter(&Cube::from_fn(64, smooth), 6, 256, &|_| {}).unwrap();
+    let total = levels[0].stats().2[0];
+    for (k, level) in levels.iter().enumerate() {
+        let ratio = level.stats().2[0] / total;
+        assert!((ratio - 1.0).abs() < 1e-3, "level {k}: {ratio}");
+    }
+}
+
+#[test]
+fn analytic_environment_projects_onto_its_sh_coefficients() {
+    // L = Σ a_k Y_k with the real basis written out here, independently of refshade's.
+    let a = [2.0, 0.5, -0.3, 0.8, 0.1, -0.2, 0.4, 0.05, -0.15];
+    let basis = |d: DVec3| {
+        let (x, y, z) = (d.x, d.y, d.z);
+        [
+            0.5 / PI.sqrt(),
+            (3.0 / (4.0 * PI)).sqrt() * y,
+            (3.0 / (4.0 * PI)).sqrt() * z,
+            (3.0 / (4.0 * PI)).sqrt() * x,
+            (15.0 / (4.0 * PI)).sqrt() * x * y,
+            (15.0 / (4.0 * PI)).sqrt() * y * z,
+            (5.0 / (16.0 * PI)).sqrt() * (3.0 * z * z - 1.0),
+            (15.0 / (4.0 * PI)).sqrt() * x * z,
+            (15.0 / (16.0 * PI)).sqrt() * (x * x - y * y),
+        ]
+    };
+    let cube = Cube::from_fn(64, |d| {
+        let v: f64 = basis(d).iter().zip(a).map(|(y, a)| y * a).sum();
+        [v as f32; 3]
+    });
+    let sh = env::project_sh9(&cube);
+    for k in 0..9 {
+        assert!(
+            (sh[k][0] - a[k]).abs() < 2e-3,
+            "coefficient {k}: {} vs {}",
+            sh[k][0],
+            a[k]
+        );
+    }
+    // Its irradiance matches the brute-force cosine convolution.
+    let irradiance = env::irradiance_cube(
+        &Cube::from_fn(16, |d| {
+            let v: f64 = basis(d).iter().zip(a).map(|(y, a)| y * a).sum();
+            [v as f32; 3]
+        }),
+        4,
+    );
+    for (n, _, e) in irradiance.texels() {
+        let sh_e = env::sh9_irradiance_at(&sh, n)[0];
+        assert!(
+            (e[0] as f64 - sh_e).abs() < 0.01 * sh_e.abs().max(1.0),
+            "{n}: {} vs {sh_e}",
+            e[0]
+        );
+    }
+}
+
+#[test]
+fn baker_levels_and_the_reader_agree_on_lod() {
+    for levels in 1..=16usize {
+        for level in 0..levels {
+            let r = env::level_roughness(level, levels);
+            assert_eq!(
+                refshade::ibl::roughness_to_lod(Roughness(r), levels as u32),
+                level as f64
+            );
+            // The WGSL reader computes in f32: within an ulp of the level.
+            let lod32 = refshade::ibl::roughness_to_lod(Roughness(r as f32), levels as u32);
+            assert!(
+                (lod32 - level as f32).abs() <= f32::EPSILON * level as f32,
+                "{levels} levels, level {level}: {lod32}"
+            );
+        }
+    }
+}
+
+#[test]
+fn builtin_environment_is_hdr_and_specs_parse() {
+    let (_, max, mean) = Source::Builtin.to_cube(128).stats();
+    assert!(max[0] > 100.0, "a sun well above 1: {max:?}");
+    assert!(mean[0] > 0.1 && mean[0] < 10.0);
+    assert_eq!(
+        Source::parse("uniform:1,2,3"),
+        Some(Ok(Source::Uniform([1.0, 2.0, 3.0])))
+    );
+    assert!(matches!(Source::parse("uniform:1,-2,3"), Some(Err(_))));
+    assert!(matches!(Source::parse("uniform:1,2"), Some(Err(_))));
+    assert_eq!(Source::parse("sky.hdr"), None);
+}
+
+#[cfg(feature = "io")]
+#[test]
+fn bad_files_give_typed_errors_that_name_them() {
+    let dir = std::env::temp_dir().join(format!("refshade-env-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing.hdr");
+    assert!(matches!(
+        env::load(&missing),
+        Err(env::EnvError::Read { .. })
+    ));
+    let garbage = dir.join("garbage.hdr");
+    std::fs::write(&garbage, b"#?RADIANCE\nnot really\n").unwrap();
+    let e = env::load(&garbage).unwrap_err();
+    assert!(
+        matches!(e, env::EnvError::Decode { .. }) && e.to_string().contains("garbage.hdr"),
+        "{e}"
+    );
+    let truncated = dir.join("truncated.exr");
+    std::fs::write(&truncated, [0x76, 0x2f, 0x31, 0x01, 2, 0, 0, 0]).unwrap();
+    assert!(matches!(
+        env::load(&truncated),
+        Err(env::EnvError::Decode { .. })
+    ));
+    std::fs::remove_dir_all(dir).ok();
+}
