@@ -306,8 +306,19 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
 
 #[test]
 fn prefilter_a_uniform_environment_reports_its_radiance_everywhere() {
-    let out = refshade(&["prefilter", "--env", "uniform:1.5,1.5,1.5", "--size", "32", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = refshade(&[
+        "prefilter",
+        "--env",
+        "uniform:1.5,1.5,1.5",
+        "--size",
+        "32",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let levels = json["levels"].as_array().unwrap();
     assert_eq!(levels.len(), 6);
@@ -317,7 +328,10 @@ fn prefilter_a_uniform_environment_reports_its_radiance_everywhere() {
         assert_eq!(level["roughness"].as_f64().unwrap(), l as f64 / 5.0);
         for key in ["min", "max", "mean"] {
             for c in level[key].as_array().unwrap() {
-                assert!((c.as_f64().unwrap() - 1.5).abs() < 1e-3, "level {l} {key}: {c}");
+                assert!(
+                    (c.as_f64().unwrap() - 1.5).abs() < 1e-3,
+                    "level {l} {key}: {c}"
+                );
             }
         }
     }
@@ -330,16 +344,49 @@ fn prefilter_a_uniform_environment_reports_its_radiance_everywhere() {
 #[test]
 fn prefilter_writes_one_exr_cube_per_level_and_sh9_json() {
     let dir = std::env::temp_dir().join(format!("refshade-prefilter-{}", std::process::id()));
-    let out = refshade(&["prefilter", "--size", "16", "--levels", "3", "--samples", "32", "--out", dir.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = refshade(&[
+        "prefilter",
+        "--size",
+        "16",
+        "--levels",
+        "3",
+        "--samples",
+        "32",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for l in 0..3 {
-        assert!(std::fs::metadata(dir.join(format!("level_{l}.exr"))).unwrap().len() > 0);
+        assert!(
+            std::fs::metadata(dir.join(format!("level_{l}.exr")))
+                .unwrap()
+                .len()
+                > 0
+        );
     }
-    let sh: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("sh9.json")).unwrap()).unwrap();
+    let sh: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sh9.json")).unwrap()).unwrap();
     assert_eq!(sh["sh9"].as_array().unwrap().len(), 9);
     // A level written out loads back as an environment.
-    let again = refshade(&["prefilter", "--env", dir.join("level_0.exr").to_str().unwrap(), "--size", "4", "--levels", "1", "--json"]);
-    assert!(again.status.success(), "{}", String::from_utf8_lossy(&again.stderr));
+    let again = refshade(&[
+        "prefilter",
+        "--env",
+        dir.join("level_0.exr").to_str().unwrap(),
+        "--size",
+        "4",
+        "--levels",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        again.status.success(),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
     std::fs::remove_dir_all(dir).ok();
 }
 
@@ -348,15 +395,27 @@ fn malformed_environments_exit_2_with_a_clear_message() {
     let dir = std::env::temp_dir().join(format!("refshade-badenv-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let hdr = dir.join("broken.hdr");
-    std::fs::write(&hdr, b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 4\n\x02\x02").unwrap();
+    std::fs::write(
+        &hdr,
+        b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 4\n\x02\x02",
+    )
+    .unwrap();
     let exr = dir.join("broken.exr");
     std::fs::write(&exr, [0x76u8, 0x2f, 0x31, 0x01, 0x02, 0x00]).unwrap();
     let missing = dir.join("missing.hdr");
-    for (path, expected) in [(&hdr, "is not a valid .hdr or .exr image"), (&exr, "is not a valid .hdr or .exr image"), (&missing, "cannot read environment")] {
+    for (path, expected) in [
+        (&hdr, "is not a valid .hdr or .exr image"),
+        (&exr, "is not a valid .hdr or .exr image"),
+        (&missing, "cannot read environment"),
+    ] {
         let out = refshade(&["prefilter", "--env", path.to_str().unwrap(), "--size", "4"]);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{stderr}");
-        assert!(stderr.contains(expected) && stderr.contains(path.file_name().unwrap().to_str().unwrap()), "{stderr}");
+        assert!(
+            stderr.contains(expected)
+                && stderr.contains(path.file_name().unwrap().to_str().unwrap()),
+            "{stderr}"
+        );
         assert_eq!(stderr.lines().count(), 1, "{stderr}");
     }
     let out = refshade(&["prefilter", "--env", "uniform:1,2", "--size", "4"]);

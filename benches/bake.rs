@@ -1,0 +1,78 @@
+//! Benchmarks of the bakers: `cargo bench --bench bake`.
+//!
+//! The DFG LUT (128 × 128 at the default accuracy, both models) and the prefilter (a 256-texel
+//! cube, six levels, the default samples), in samples per second, and the ratio of the time
+//! taken to an arithmetic floor: samples × counted operations per sample over the machine's
+//! measured peak of scalar f64 adds and multiplies on every core.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use refshade::env::{self, Source, PREFILTER_DEFAULT_SAMPLES};
+use refshade::ibl::DfgModel;
+use refshade::lut::{DfgLut, LUT_DEFAULT_SAMPLES};
+
+/// Operations per DFG sample, counted in `ibl::dfg` and `importance_sample_ggx_visible`
+/// (adds, multiplies, compares; each sqrt, division, sine and cosine counted as one).
+const DFG_OPS_PER_SAMPLE: f64 = 90.0;
+/// Operations per prefilter sample, counted in `env::prefilter`: the GGX sample and its
+/// frame (about 45), D and the mip choice (15), and two bilinear cube reads (about 130).
+const PREFILTER_OPS_PER_SAMPLE: f64 = 190.0;
+
+/// Scalar f64 multiply-add pairs per second on all cores: 8 independent chains per thread.
+fn peak_flops() -> f64 {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let iterations = 200_000_000u64;
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        for t in 0..threads {
+            s.spawn(move || {
+                let mut a = [1.0f64 + t as f64, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7];
+                let (m, c) = (black_box(0.999_999_9), black_box(1e-9));
+                for _ in 0..iterations / 8 {
+                    for x in a.iter_mut() {
+                        *x = *x * m + c;
+                    }
+                }
+                black_box(a);
+            });
+        }
+    });
+    (threads as f64 * iterations as f64 * 2.0) / start.elapsed().as_secs_f64()
+}
+
+fn main() {
+    let peak = peak_flops();
+    println!(
+        "measured peak: {:.2} Gop/s scalar f64 (all {} cores)",
+        peak / 1e9,
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+    for model in DfgModel::ALL {
+        let start = Instant::now();
+        let lut = DfgLut::bake(model, 128, LUT_DEFAULT_SAMPLES, &|_| {}).unwrap();
+        let seconds = start.elapsed().as_secs_f64();
+        black_box(&lut);
+        let rate = (128.0 * 128.0 * LUT_DEFAULT_SAMPLES as f64) / seconds;
+        println!(
+            "LUT 128x128 {} x {} samples: {seconds:.2} s, {:.3e} samples/s, {:.1}x the arithmetic floor",
+            model.name(),
+            LUT_DEFAULT_SAMPLES,
+            rate,
+            peak / (rate * DFG_OPS_PER_SAMPLE)
+        );
+    }
+    let cube = Source::Builtin.to_cube(256);
+    let start = Instant::now();
+    let levels = env::prefilter(&cube, 6, PREFILTER_DEFAULT_SAMPLES, &|_| {}).unwrap();
+    let seconds = start.elapsed().as_secs_f64();
+    black_box(&levels);
+    let samples = env::prefilter_texels(256, 6) as f64 * PREFILTER_DEFAULT_SAMPLES as f64;
+    let rate = samples / seconds;
+    println!(
+        "prefilter 256-texel cube, 6 levels x {} samples: {seconds:.2} s, {:.3e} samples/s, {:.1}x the arithmetic floor",
+        PREFILTER_DEFAULT_SAMPLES,
+        rate,
+        peak / (rate * PREFILTER_OPS_PER_SAMPLE)
+    );
+}
