@@ -73,11 +73,18 @@ pub fn lut(args: &LutArgs) -> Result<(), Usage> {
     let written = match format.as_str() {
         "csv" => std::fs::write(&args.out, lut.to_csv()).map_err(|e| e.to_string()),
         "exr" => {
-            let image = image::Rgb32FImage::from_fn(n, n, |i, j| {
-                let [s, b] = lut.get(i as usize, j as usize);
-                image::Rgb([s as f32, b as f32, 0.0])
-            });
-            image.save(&args.out).map_err(|e| e.to_string())
+            use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+            let channels = SpecificChannels::build()
+                .with_channel("R")
+                .with_channel("G")
+                .with_pixel_fn(|p: Vec2<usize>| {
+                    let [s, b] = lut.get(p.0, p.1);
+                    (s as f32, b as f32)
+                });
+            Image::from_channels((lut.size, lut.size), channels)
+                .write()
+                .to_file(&args.out)
+                .map_err(|e| e.to_string())
         }
         _ => {
             let image = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::from_fn(n, n, |i, j| {

@@ -39,8 +39,8 @@ enum Command {
     /// Exit status 0 when every function passes, 1 when any fails, 3 when `--require-gpu` is
     /// given and no adapter exists.
     Check(check::CheckArgs),
-    /// Bake the split-sum DFG LUT (SPEC.md's layout) to FILE: .csv, .exr (RGB32F: R scale,
-    /// G bias, B 0) or .png (16-bit RGB, the same channels).
+    /// Bake the split-sum DFG LUT (SPEC.md's layout) to FILE: .csv, .exr (32-bit float
+    /// channels R = scale, G = bias) or .png (16-bit RGB: R scale, G bias, B 0).
     Lut(bake::LutArgs),
     /// Prefilter an HDR environment into GGX roughness levels and project its irradiance onto
     /// nine SH coefficients; write one OpenEXR cube per level (the six faces +X, -X, +Y, -Y,

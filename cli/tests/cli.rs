@@ -274,6 +274,20 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
         );
         assert!(std::fs::metadata(&path).unwrap().len() > 0);
     }
+    // The EXR holds exactly two float channels, R (scale) and G (bias).
+    let meta = exr::meta::MetaData::read_from_file(dir.join("lut.exr"), false).unwrap();
+    let channels: Vec<String> = meta.headers[0]
+        .channels
+        .list
+        .iter()
+        .map(|c| c.name.to_string())
+        .collect();
+    assert_eq!(channels, ["G", "R"]);
+    assert!(meta.headers[0]
+        .channels
+        .list
+        .iter()
+        .all(|c| c.sample_type == exr::meta::attribute::SampleType::F32));
     let csv = std::fs::read_to_string(dir.join("lut.csv")).unwrap();
     assert_eq!(csv.lines().count(), 65);
     assert!(csv.starts_with("i,j,n_dot_v,roughness,scale,bias\n"));
