@@ -61,6 +61,22 @@ impl fmt::Display for EnvError {
 
 impl std::error::Error for EnvError {}
 
+/// a + (b − a) t per channel.
+fn lerp_rgb(a: Rgb, b: Rgb, t: f32) -> Rgb {
+    [
+        a[0] + (b[0] - a[0]) * t,
+        a[1] + (b[1] - a[1]) * t,
+        a[2] + (b[2] - a[2]) * t,
+    ]
+}
+
+/// The bilinear blend of the four taps at (x0, y0) … (x0 + 1, y0 + 1) with weights (tx, ty).
+fn bilinear(tap: impl Fn(f64, f64) -> Rgb, x0: f64, y0: f64, tx: f32, ty: f32) -> Rgb {
+    let top = lerp_rgb(tap(x0, y0), tap(x0 + 1.0, y0), tx);
+    let bottom = lerp_rgb(tap(x0, y0 + 1.0), tap(x0 + 1.0, y0 + 1.0), tx);
+    lerp_rgb(top, bottom, ty)
+}
+
 /// An equirectangular HDR image.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Equirect {
@@ -106,18 +122,7 @@ impl Equirect {
             let yi = (y as usize).min(self.height - 1);
             self.pixels[yi * self.width + xi]
         };
-        let lerp = |a: Rgb, b: Rgb, t: f32| {
-            [
-                a[0] + (b[0] - a[0]) * t,
-                a[1] + (b[1] - a[1]) * t,
-                a[2] + (b[2] - a[2]) * t,
-            ]
-        };
-        lerp(
-            lerp(at(x0, y0), at(x0 + 1.0, y0), tx),
-            lerp(at(x0, y0 + 1.0), at(x0 + 1.0, y0 + 1.0), tx),
-            ty,
-        )
+        bilinear(at, x0, y0, tx, ty)
     }
 
     /// The image of a cube map, `width` × `width / 2`, by bilinear cube sampling.
@@ -270,18 +275,7 @@ impl Cube {
                 ))
             }
         };
-        let lerp = |a: Rgb, b: Rgb, t: f32| {
-            [
-                a[0] + (b[0] - a[0]) * t,
-                a[1] + (b[1] - a[1]) * t,
-                a[2] + (b[2] - a[2]) * t,
-            ]
-        };
-        lerp(
-            lerp(tap(x0, y0), tap(x0 + 1.0, y0), tx),
-            lerp(tap(x0, y0 + 1.0), tap(x0 + 1.0, y0 + 1.0), tx),
-            ty,
-        )
+        bilinear(tap, x0, y0, tx, ty)
     }
 
     /// Half the size, each texel the mean of four (the next mip level); a 1-texel cube stays.
@@ -548,13 +542,11 @@ pub fn prefilter_texels(size: usize, levels: usize) -> usize {
 fn trilinear(mips: &[Cube], d: DVec3, mip: f64) -> Rgb {
     let lo = mip.floor() as usize;
     let hi = (lo + 1).min(mips.len() - 1);
-    let t = (mip - lo as f64) as f32;
-    let (a, b) = (mips[lo].sample(d), mips[hi].sample(d));
-    [
-        a[0] + (b[0] - a[0]) * t,
-        a[1] + (b[1] - a[1]) * t,
-        a[2] + (b[2] - a[2]) * t,
-    ]
+    lerp_rgb(
+        mips[lo].sample(d),
+        mips[hi].sample(d),
+        (mip - lo as f64) as f32,
+    )
 }
 
 /// The nine SH coefficients of a cube's radiance, ∫ L(ω) Y_k(ω) dω with exact texel solid

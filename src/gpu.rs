@@ -161,32 +161,37 @@ impl Signature {
     }
 }
 
-/// The compute wrapper: one invocation per row, inputs from storage buffers.
-pub fn compute_wrapper(library: &str, sig: &Signature) -> String {
+/// What the compute and fragment wrappers share: the library, the parameters and input
+/// bindings, and (as `body`) the row's indices and the call into `result`.
+fn wrapper_parts(library: &str, sig: &Signature, kind: &str) -> (String, String) {
     let (rs, us, os) = (sig.real_slots(), sig.uint_slots(), sig.output.len());
-    let mut s = format!(
-        "{library}\n// ---- refshade harness: compute wrapper for {} ----\n",
+    let mut head = format!(
+        "{library}\n// ---- refshade harness: {kind} wrapper for {} ----\n",
         sig.name
     );
-    s.push_str("struct RefshadeParams { count: u32, width: u32, pad0: u32, pad1: u32 }\n");
-    s.push_str("@group(0) @binding(0) var<uniform> refshade_params: RefshadeParams;\n");
+    head.push_str("struct RefshadeParams { count: u32, width: u32, pad0: u32, pad1: u32 }\n");
+    head.push_str("@group(0) @binding(0) var<uniform> refshade_params: RefshadeParams;\n");
     if rs > 0 {
-        s.push_str("@group(0) @binding(1) var<storage, read> refshade_reals: array<f32>;\n");
+        head.push_str("@group(0) @binding(1) var<storage, read> refshade_reals: array<f32>;\n");
     }
     if us > 0 {
-        s.push_str("@group(0) @binding(2) var<storage, read> refshade_uints: array<u32>;\n");
+        head.push_str("@group(0) @binding(2) var<storage, read> refshade_uints: array<u32>;\n");
     }
-    s.push_str("@group(0) @binding(3) var<storage, read_write> refshade_out: array<f32>;\n");
-    s.push_str("@compute @workgroup_size(64)\nfn refshade_main(@builtin(global_invocation_id) gid: vec3<u32>) {\n");
-    s.push_str("    let i = gid.x;\n    if i >= refshade_params.count { return; }\n");
-    s.push_str(&format!(
-        "    let r = i * {rs}u;\n    let u = i * {us}u;\n    let o = i * {os}u;\n"
-    ));
     let call = sig.call(
         |k| format!("refshade_reals[r + {k}u]"),
         |k| format!("refshade_uints[u + {k}u]"),
     );
-    s.push_str(&format!("    let result = {call};\n"));
+    let body = format!("    let r = i * {rs}u;\n    let u = i * {us}u;\n    let o = i * {os}u;\n    let result = {call};\n");
+    (head, body)
+}
+
+/// The compute wrapper: one invocation per row, inputs from storage buffers.
+pub fn compute_wrapper(library: &str, sig: &Signature) -> String {
+    let (mut s, body) = wrapper_parts(library, sig, "compute");
+    s.push_str("@group(0) @binding(3) var<storage, read_write> refshade_out: array<f32>;\n");
+    s.push_str("@compute @workgroup_size(64)\nfn refshade_main(@builtin(global_invocation_id) gid: vec3<u32>) {\n");
+    s.push_str("    let i = gid.x;\n    if i >= refshade_params.count { return; }\n");
+    s.push_str(&body);
     for (k, c) in sig.components().iter().enumerate() {
         s.push_str(&format!("    refshade_out[o + {k}u] = {c};\n"));
     }
@@ -197,19 +202,7 @@ pub fn compute_wrapper(library: &str, sig: &Signature) -> String {
 /// The fragment wrapper: a full-screen triangle whose fragment (x, y) evaluates row
 /// y · width + x into an `Rgba32Float` target.
 pub fn fragment_wrapper(library: &str, sig: &Signature) -> String {
-    let (rs, us) = (sig.real_slots(), sig.uint_slots());
-    let mut s = format!(
-        "{library}\n// ---- refshade harness: fragment wrapper for {} ----\n",
-        sig.name
-    );
-    s.push_str("struct RefshadeParams { count: u32, width: u32, pad0: u32, pad1: u32 }\n");
-    s.push_str("@group(0) @binding(0) var<uniform> refshade_params: RefshadeParams;\n");
-    if rs > 0 {
-        s.push_str("@group(0) @binding(1) var<storage, read> refshade_reals: array<f32>;\n");
-    }
-    if us > 0 {
-        s.push_str("@group(0) @binding(2) var<storage, read> refshade_uints: array<u32>;\n");
-    }
+    let (mut s, body) = wrapper_parts(library, sig, "fragment");
     s.push_str(
         "@vertex\nfn refshade_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {\n    \
          let p = vec2<f32>(f32((v << 1u) & 2u), f32(v & 2u));\n    \
@@ -218,12 +211,7 @@ pub fn fragment_wrapper(library: &str, sig: &Signature) -> String {
     s.push_str("@fragment\nfn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {\n");
     s.push_str("    let i = u32(frag.y) * refshade_params.width + u32(frag.x);\n");
     s.push_str("    if i >= refshade_params.count { return vec4<f32>(0.0); }\n");
-    s.push_str(&format!("    let r = i * {rs}u;\n    let u = i * {us}u;\n"));
-    let call = sig.call(
-        |k| format!("refshade_reals[r + {k}u]"),
-        |k| format!("refshade_uints[u + {k}u]"),
-    );
-    s.push_str(&format!("    let result = {call};\n"));
+    s.push_str(&body);
     let mut c: Vec<String> = sig.components().iter().map(|c| c.to_string()).collect();
     c.resize(4, "0.0".to_string());
     s.push_str(&format!("    return vec4<f32>({});\n}}\n", c.join(", ")));
