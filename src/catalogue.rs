@@ -10,7 +10,7 @@ use core::fmt;
 
 use crate::real::{Alpha, Components, Real, Roughness};
 use crate::wgsl::Module;
-use crate::{brdf, color, ibl, tonemap};
+use crate::{brdf, color, ibl, light, normal, tonemap};
 
 /// The type of an argument or a result, as WGSL spells it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -91,6 +91,12 @@ pub enum Domain {
     ShCoefficient,
     /// A count of mip levels, `[1, 16]`.
     MipLevels,
+    /// A screen-space derivative, tangent component or handedness, `[-1, 1]` measured.
+    Derivative,
+    /// A cosine that may be negative, `[-1, 1]`.
+    SignedCosine,
+    /// A distance, `[0, ∞)`; measured over `[0, 100]`.
+    Distance,
     /// A sample index, any `u32`.
     SampleIndex,
     /// A sample count, `[1, 2²⁴]`.
@@ -113,6 +119,8 @@ impl Domain {
             Domain::Direction => (0.0, 1.0),
             Domain::ShCoefficient => (-1.0, 1.0),
             Domain::MipLevels => (1.0, 16.0),
+            Domain::Derivative | Domain::SignedCosine => (-1.0, 1.0),
+            Domain::Distance => (0.0, 100.0),
             Domain::Radiance => (0.0, 64.0),
             Domain::WhitePoint => (0.5, 16.0),
             Domain::SampleIndex => (0.0, 4096.0),
@@ -146,6 +154,9 @@ impl Domain {
             Domain::Direction => &[0.0, 0.6, 0.8, 1.0],
             Domain::ShCoefficient => &[-1.0, 0.0, 0.5, 1.0],
             Domain::MipLevels => &[1.0, 6.0, 16.0],
+            Domain::Derivative => &[-1.0, 0.0, 0.25, 1.0],
+            Domain::SignedCosine => &[-1.0, 0.0, 0.5, 0.9, 1.0],
+            Domain::Distance => &[0.0, 1e-3, 1.0, 10.0, 100.0],
             Domain::SampleIndex => &[0.0, 1.0, 4095.0],
             Domain::SampleCount => &[1.0, 2.0, 4096.0],
             Domain::Choice(_) => &[0.0, 1.0],
@@ -190,6 +201,9 @@ impl Domain {
             Domain::Direction => "direction",
             Domain::ShCoefficient => "SH coefficient",
             Domain::MipLevels => "levels",
+            Domain::Derivative => "[-1,1]",
+            Domain::SignedCosine => "cosine [-1,1]",
+            Domain::Distance => "distance",
             Domain::SampleIndex => "index",
             Domain::SampleCount => "count",
             Domain::Choice(_) => "choice",
@@ -1149,6 +1163,66 @@ pub static CATALOGUE: &[Entry] = &[
         tolerance: Tolerance::new(3.0, 0.0),
         gpu_tolerance: None,
         eval: eval!(a => ibl::diffuse_ibl::<T>(a.vec3(), a.vec3())),
+    },
+    // ---- normal ----
+    Entry {
+        name: "perturb_normal",
+        module: Module::Normal,
+        args: &[
+            arg("n", Vec3, Direction),
+            arg("dp_dx", Vec3, Derivative),
+            arg("dp_dy", Vec3, Derivative),
+            arg("duv_dx", Vec2, Derivative),
+            arg("duv_dy", Vec2, Derivative),
+            arg("texel", Vec3, Reflectance),
+            Arg::option("green", Choice(normal::GREEN_CONVENTIONS), 0),
+        ],
+        output: Vec3,
+        formula: "normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)",
+        source: "Schüler 2013",
+        tolerance: Tolerance::new(16.0, 1e-5),
+        gpu_tolerance: None,
+        eval: eval!(a => normal::perturb_normal::<T>(a.vec3(), a.vec3(), a.vec3(), a.vec2(), a.vec2(), a.vec3(), a.uint())),
+    },
+    Entry {
+        name: "perturb_normal_tangent",
+        module: Module::Normal,
+        args: &[
+            arg("n", Vec3, Direction),
+            arg("tangent", Vec3, Derivative),
+            arg("w", Scalar, Derivative),
+            arg("texel", Vec3, Reflectance),
+            Arg::option("green", Choice(normal::GREEN_CONVENTIONS), 0),
+        ],
+        output: Vec3,
+        formula: "normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1",
+        source: "glTF 2.0 tangent space; Mikkelsen 2008",
+        tolerance: Tolerance::new(16.0, 2e-4),
+        gpu_tolerance: None,
+        eval: eval!(a => normal::perturb_normal_tangent::<T>(a.vec3(), a.vec3(), a.real(), a.vec3(), a.uint())),
+    },
+    // ---- light ----
+    Entry {
+        name: "distance_falloff",
+        module: Module::Light,
+        args: &[arg("distance", Scalar, Distance), arg("radius", Scalar, Distance)],
+        output: Scalar,
+        formula: "saturate(1 − (d/r)⁴)² / (d² + 1)",
+        source: "Karis 2013",
+        tolerance: Tolerance::new(12.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => light::distance_falloff(a.real(), a.real())),
+    },
+    Entry {
+        name: "spot_falloff",
+        module: Module::Light,
+        args: &[arg("cos_theta", Scalar, SignedCosine), arg("cos_outer", Scalar, SignedCosine), arg("cos_inner", Scalar, SignedCosine)],
+        output: Scalar,
+        formula: "t², t = saturate((cos θ − cos_outer) / (cos_inner − cos_outer))",
+        source: "Lagarde and de Rousiers 2014",
+        tolerance: Tolerance::new(8.0, 1e-6),
+        gpu_tolerance: None,
+        eval: eval!(a => light::spot_falloff(a.real(), a.real(), a.real())),
     },
 ];
 

@@ -16,13 +16,24 @@ pub enum Module {
     Tonemap,
     /// `brdf.wgsl`: microfacet and diffuse BRDF terms.
     Brdf,
-    /// `ibl.wgsl`: Hammersley, GGX sampling and the DFG term. Needs `brdf`.
+    /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`.
     Ibl,
+    /// `normal.wgsl`: normal mapping.
+    Normal,
+    /// `light.wgsl`: punctual light falloffs.
+    Light,
 }
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 4] = [Module::Color, Module::Tonemap, Module::Brdf, Module::Ibl];
+    pub const ALL: [Module; 6] = [
+        Module::Color,
+        Module::Tonemap,
+        Module::Brdf,
+        Module::Ibl,
+        Module::Normal,
+        Module::Light,
+    ];
 
     /// The module's name, as in `shaders/<name>.wgsl`.
     pub fn name(self) -> &'static str {
@@ -31,6 +42,8 @@ impl Module {
             Module::Tonemap => "tonemap",
             Module::Brdf => "brdf",
             Module::Ibl => "ibl",
+            Module::Normal => "normal",
+            Module::Light => "light",
         }
     }
 
@@ -41,13 +54,15 @@ impl Module {
             Module::Tonemap => include_str!("../shaders/tonemap.wgsl"),
             Module::Brdf => include_str!("../shaders/brdf.wgsl"),
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
+            Module::Normal => include_str!("../shaders/normal.wgsl"),
+            Module::Light => include_str!("../shaders/light.wgsl"),
         }
     }
 
     /// The modules whose functions this one calls, directly.
     pub fn dependencies(self) -> &'static [Module] {
         match self {
-            Module::Color | Module::Tonemap | Module::Brdf => &[],
+            Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Light => &[],
             Module::Ibl => &[Module::Brdf],
         }
     }
@@ -57,6 +72,10 @@ impl Module {
         Module::ALL.into_iter().find(|m| m.name() == name)
     }
 }
+
+/// Public WGSL functions that only a fragment shader can call (they take screen-space
+/// derivatives), so they have no catalogue entry: each wraps one that has.
+pub const FRAGMENT_ONLY: &[&str] = &["fragment_perturb_normal"];
 
 /// The source of `modules` and of all they depend on, each once, in dependency order,
 /// ready to prepend to a shader that calls them.

@@ -438,3 +438,55 @@ fn importance_sample_ggx_visible_fits_the_visible_normal_density() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(config(256))]
+
+    #[test]
+    fn perturbed_normals_are_unit_and_flat_maps_change_nothing(
+        n in direction(0.0), a in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), tex in (0.0..=1.0f64, 0.0..=1.0f64, 0.3..=1.0f64), w in -1.0..1.0f64,
+    ) {
+        use refshade::normal::{perturb_normal, perturb_normal_tangent};
+        // A surface patch through the origin: tangent axes t, b ⟂ n; positions p = s t + u b.
+        let t = n.any_orthonormal_vector();
+        let b = n.cross(t);
+        let (dp_dx, dp_dy) = (t * 0.01 + b * 0.002 * a.0, b * 0.01 + t * 0.002 * a.1);
+        // uv = (s, u) exactly, so duv = the (s, u) components of dp.
+        let uv = |dp: DVec3| DVec2::new(dp.dot(t), dp.dot(b));
+        let texel = DVec3::new(tex.0, tex.1, tex.2);
+        let p = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), texel, 0);
+        prop_assert!((p.length() - 1.0).abs() < 1e-12);
+        // The cotangent frame of this patch is (t, b, n): the vertex-tangent form agrees.
+        let q = perturb_normal_tangent::<f64>(n, t + n * a.2, 1.0, texel, 0);
+        prop_assert!((p - q).length() < 1e-9, "{p} vs {q}");
+        // A flat texel leaves n alone; a degenerate UV mapping returns n.
+        let flat = DVec3::new(0.5, 0.5, 1.0);
+        prop_assert!((perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), flat, 0) - n).length() < 1e-12);
+        prop_assert_eq!(perturb_normal::<f64>(n, dp_dx, dp_dy, DVec2::ZERO, DVec2::new(0.3, 0.1), texel, 0), n);
+        // DirectX maps store green flipped.
+        let dx = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), DVec3::new(tex.0, 1.0 - tex.1, tex.2), 1);
+        prop_assert!((dx - p).length() < 1e-9);
+        // Handedness flips the bitangent.
+        let mirrored = perturb_normal_tangent::<f64>(n, t, -w.abs() - 1e-3, texel, 0);
+        let mirrored_texel = perturb_normal_tangent::<f64>(n, t, 1.0, DVec3::new(tex.0, 1.0 - tex.1, tex.2), 0);
+        prop_assert!((mirrored - mirrored_texel).length() < 1e-9);
+    }
+
+    #[test]
+    fn light_falloffs_are_windowed_and_monotone(d in 0.0..50.0f64, step in 0.0..5.0f64, r in 0.5..40.0f64, c in -1.0..1.0f64, outer in -1.0..0.9f64, width in 0.0..0.1f64) {
+        use refshade::light::{distance_falloff, spot_falloff};
+        prop_assert!(distance_falloff(d + step, r) <= distance_falloff(d, r));
+        prop_assert_eq!(distance_falloff(r + step, r), 0.0);
+        prop_assert!(distance_falloff(d, r) <= 1.0 / (d * d + 1.0));
+        if d < 0.1 * r {
+            // Far inside the radius the window is within 1e-4 of 1: inverse-square.
+            prop_assert!((distance_falloff(d, r) * (d * d + 1.0) - 1.0).abs() < 1e-3);
+        }
+        let inner = (outer + width).min(1.0);
+        let f = spot_falloff(c, outer, inner);
+        prop_assert!((0.0..=1.0).contains(&f));
+        prop_assert!(spot_falloff((c + 0.01).min(1.0), outer, inner) >= f);
+        if c >= inner && width > 1e-3 { prop_assert_eq!(f, 1.0); }
+        if c <= outer { prop_assert_eq!(f, 0.0); }
+    }
+}

@@ -8,6 +8,7 @@ mod common;
 use std::f64::consts::PI;
 
 use common::{d_ggx, dfg_quadrature, g1_schlick, lambda_ggx, schlick, v_correlated};
+use glam::DVec3;
 use refshade::catalogue::{self, Inputs, CATALOGUE};
 use refshade::inputs;
 
@@ -221,6 +222,50 @@ fn references() -> Vec<(&'static str, Reference)> {
         }),
         ("diffuse_ibl", |r, _| {
             (0..3).map(|c| r[c] * r[3 + c] / PI).collect()
+        }),
+        ("perturb_normal", |r, u| {
+            // Schüler 2013's cotangent frame, transcribed.
+            let v = |k: usize| DVec3::new(r[k], r[k + 1], r[k + 2]);
+            let (n, dp1, dp2) = (v(0), v(3), v(6));
+            let (duv1, duv2) = ((r[9], r[10]), (r[11], r[12]));
+            if duv1.0 * duv2.1 - duv1.1 * duv2.0 == 0.0 {
+                return n.to_array().to_vec();
+            }
+            let (dp2perp, dp1perp) = (dp2.cross(n), n.cross(dp1));
+            let t = dp2perp * duv1.0 + dp1perp * duv2.0;
+            let b = dp2perp * duv1.1 + dp1perp * duv2.1;
+            let invmax = 1.0 / t.dot(t).max(b.dot(b)).sqrt();
+            let mut m = v(13) * 2.0 - DVec3::ONE;
+            if u[0] == 1 {
+                m.y = -m.y;
+            }
+            (t * invmax * m.x + b * invmax * m.y + n * m.z)
+                .normalize()
+                .to_array()
+                .to_vec()
+        }),
+        ("perturb_normal_tangent", |r, u| {
+            let v = |k: usize| DVec3::new(r[k], r[k + 1], r[k + 2]);
+            let (n, tangent, w) = (v(0), v(3), r[6]);
+            let t = (tangent - n * n.dot(tangent)).normalize();
+            let b = n.cross(t) * if w < 0.0 { -1.0 } else { 1.0 };
+            let mut m = v(7) * 2.0 - DVec3::ONE;
+            if u[0] == 1 {
+                m.y = -m.y;
+            }
+            (t * m.x + b * m.y + n * m.z)
+                .normalize()
+                .to_array()
+                .to_vec()
+        }),
+        ("distance_falloff", |r, _| {
+            let (d, radius) = (r[0], r[1]);
+            vec![(1.0 - (d / radius).powi(4)).clamp(0.0, 1.0).powi(2) / (d * d + 1.0)]
+        }),
+        ("spot_falloff", |r, _| {
+            vec![((r[0] - r[1]) / (r[2] - r[1]).max(1e-4))
+                .clamp(0.0, 1.0)
+                .powi(2)]
         }),
     ]
 }

@@ -62,6 +62,9 @@ fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
         if name.starts_with("refshade_") {
             continue; // a private helper
         }
+        if wgsl::FRAGMENT_ONLY.contains(&name.as_str()) {
+            continue; // needs derivatives: wraps a catalogue function for fragment shaders
+        }
         let args: Vec<String> = f
             .arguments
             .iter()

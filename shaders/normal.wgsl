@@ -1,0 +1,53 @@
+// refshade normal.wgsl: normal mapping. Twin of src/normal.rs. `texel` is the stored map
+// value in [0, 1]^3 (linear); green: 0 = OpenGL (+Y up, glTF), 1 = DirectX (+Y down).
+
+fn refshade_unpack_normal(texel: vec3<f32>, green: u32) -> vec3<f32> {
+    let m = 2.0 * saturate(texel) - vec3<f32>(1.0);
+    return vec3<f32>(m.x, select(m.y, -m.y, green == 1u), m.z);
+}
+
+fn refshade_normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let len2 = dot(v, v);
+    return select(fallback, v / sqrt(len2), len2 > 0.0 && len2 < 3.0e38);
+}
+
+// Normal perturbation with the cotangent frame from screen-space derivatives
+// [Schuler 2013]: T = (dp_dy x n) duv_dx.x + (n x dp_dx) duv_dy.x, B likewise with .y, both
+// scaled by 1 / sqrt(max(|T|^2, |B|^2)). A degenerate UV mapping returns n.
+fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, texel: vec3<f32>, green: u32) -> vec3<f32> {
+    let det = duv_dx.x * duv_dy.y - duv_dx.y * duv_dy.x;
+    if !(abs(det) > 0.0) {
+        return n;
+    }
+    let dp_dy_perp = cross(dp_dy, n);
+    let dp_dx_perp = cross(n, dp_dx);
+    let t = dp_dy_perp * duv_dx.x + dp_dx_perp * duv_dy.x;
+    let b = dp_dy_perp * duv_dx.y + dp_dx_perp * duv_dy.y;
+    let scale2 = max(dot(t, t), dot(b, b));
+    if !(scale2 > 0.0 && scale2 < 3.0e38) {
+        return n;
+    }
+    let inv = 1.0 / sqrt(scale2);
+    let m = refshade_unpack_normal(texel, green);
+    return refshade_normalize_or(t * (inv * m.x) + b * (inv * m.y) + n * m.z, n);
+}
+
+// Normal perturbation with a vertex tangent and handedness w (glTF TANGENT.w): the tangent
+// made orthogonal to n, the bitangent w (n x t).
+fn perturb_normal_tangent(n: vec3<f32>, tangent: vec3<f32>, w: f32, texel: vec3<f32>, green: u32) -> vec3<f32> {
+    let t0 = tangent - n * dot(n, tangent);
+    let len2 = dot(t0, t0);
+    if !(len2 > 0.0 && len2 < 3.0e38) {
+        return n;
+    }
+    let t = t0 / sqrt(len2);
+    let b = cross(n, t) * select(1.0, -1.0, w < 0.0);
+    let m = refshade_unpack_normal(texel, green);
+    return refshade_normalize_or(t * m.x + b * m.y + n * m.z, n);
+}
+
+// The fragment-stage wrapper: perturb_normal fed by dpdx / dpdy of the fragment's world
+// position and texture coordinate. Fragment shaders only.
+fn fragment_perturb_normal(n: vec3<f32>, position: vec3<f32>, uv: vec2<f32>, texel: vec3<f32>, green: u32) -> vec3<f32> {
+    return perturb_normal(n, dpdx(position), dpdy(position), dpdx(uv), dpdy(uv), texel, green);
+}

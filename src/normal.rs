@@ -1,0 +1,108 @@
+//! Normal mapping: perturbation of the geometric normal by a tangent-space normal map.
+//!
+//! Twin: `shaders/normal.wgsl`. The map texel is the stored value in [0, 1]³ (linear, not
+//! sRGB); `green` selects the convention of its second channel: 0 = OpenGL (+Y up, as glTF),
+//! 1 = DirectX (+Y down).
+
+use crate::real::{Real, Vector2, Vector3};
+
+/// The normal-map conventions of the `green` argument, by code.
+pub const GREEN_CONVENTIONS: &[&str] = &["opengl", "directx"];
+
+#[inline]
+fn cross<T: Real>(a: T::Vec3, b: T::Vec3) -> T::Vec3 {
+    T::Vec3::new(
+        a.y() * b.z() - a.z() * b.y(),
+        a.z() * b.x() - a.x() * b.z(),
+        a.x() * b.y() - a.y() * b.x(),
+    )
+}
+
+#[inline]
+fn positive_finite<T: Real>(x: T) -> bool {
+    x > T::ZERO && x.is_finite()
+}
+
+#[inline]
+fn normalize_or<T: Real>(v: T::Vec3, fallback: T::Vec3) -> T::Vec3 {
+    let len2 = v.dot(v);
+    if positive_finite(len2) {
+        v / len2.sqrt()
+    } else {
+        fallback
+    }
+}
+
+/// The tangent-space normal of a texel: 2 · texel − 1, with green negated for DirectX maps.
+#[inline]
+fn unpack<T: Real>(texel: T::Vec3, green: u32) -> T::Vec3 {
+    let t = texel.saturate();
+    let two = T::lit(2.0);
+    let y = two * t.y() - T::ONE;
+    T::Vec3::new(
+        two * t.x() - T::ONE,
+        if green == 1 { -y } else { y },
+        two * t.z() - T::ONE,
+    )
+}
+
+/// Perturbs the unit geometric normal `n` by a normal-map texel, with the cotangent frame of
+/// the surface built from screen-space derivatives of position and texture coordinate
+/// [Schüler 2013, "Normal mapping without precomputed tangents"].
+///
+/// The derivatives are arguments so that compute shaders and the CPU can call it; a fragment
+/// shader feeds it `dpdx`/`dpdy` through `fragment_perturb_normal` in the WGSL. A degenerate
+/// UV mapping (zero determinant of the UV derivatives, or a zero frame) returns `n`, as does a
+/// texel whose normal has no length. The result has unit length.
+#[inline]
+pub fn perturb_normal<T: Real>(
+    n: T::Vec3,
+    dp_dx: T::Vec3,
+    dp_dy: T::Vec3,
+    duv_dx: T::Vec2,
+    duv_dy: T::Vec2,
+    texel: T::Vec3,
+    green: u32,
+) -> T::Vec3 {
+    let det = duv_dx.x() * duv_dy.y() - duv_dx.y() * duv_dy.x();
+    if !positive_finite(det.max(-det)) {
+        return n;
+    }
+    let dp_dy_perp = cross::<T>(dp_dy, n);
+    let dp_dx_perp = cross::<T>(n, dp_dx);
+    let t = dp_dy_perp * duv_dx.x() + dp_dx_perp * duv_dy.x();
+    let b = dp_dy_perp * duv_dx.y() + dp_dx_perp * duv_dy.y();
+    let scale2 = t.dot(t).max(b.dot(b));
+    if !positive_finite(scale2) {
+        return n;
+    }
+    // Scale-invariant frame: both axes by the same 1/√max(|T|², |B|²).
+    let inv = T::ONE / scale2.sqrt();
+    let m = unpack::<T>(texel, green);
+    normalize_or::<T>(t * (inv * m.x()) + b * (inv * m.y()) + n * m.z(), n)
+}
+
+/// Perturbs the unit geometric normal `n` with a vertex tangent `tangent` and handedness `w`
+/// (glTF's TANGENT.w: the bitangent is w · (n × t)): the tangent is made orthogonal to n
+/// first (Gram-Schmidt). A tangent parallel to n returns `n`. The result has unit length.
+/// As the tangent approaches n the frame is ill-conditioned in any precision: the `f32`
+/// error grows as 1/sin∠(t, n).
+#[inline]
+pub fn perturb_normal_tangent<T: Real>(
+    n: T::Vec3,
+    tangent: T::Vec3,
+    w: T,
+    texel: T::Vec3,
+    green: u32,
+) -> T::Vec3 {
+    let t = tangent - n * n.dot(tangent);
+    let len2 = t.dot(t);
+    if !positive_finite(len2) {
+        return n;
+    }
+    let t = t / len2.sqrt();
+    let sign = if w < T::ZERO { -T::ONE } else { T::ONE };
+    let b = cross::<T>(n, t) * sign;
+    let m = unpack::<T>(texel, green);
+    normalize_or::<T>(t * m.x() + b * m.y() + n * m.z(), n)
+}
