@@ -559,6 +559,29 @@ impl Gpu {
             })
     }
 
+    /// Storage buffers with rows `first..first + rows` of the batch: its reals as `f32` and
+    /// its integers, each `None` where the signature has none.
+    fn upload_rows(
+        &self,
+        batch: &Batch,
+        first: usize,
+        rows: usize,
+    ) -> (Option<wgpu::Buffer>, Option<wgpu::Buffer>) {
+        let (rs, us) = (batch.real_slots, batch.uint_slots);
+        let reals: Vec<f32> = batch.reals[first * rs..(first + rows) * rs]
+            .iter()
+            .map(|x| *x as f32)
+            .collect();
+        let reals = (rs > 0).then(|| self.storage("refshade reals", bytemuck::cast_slice(&reals)));
+        let uints = (us > 0).then(|| {
+            self.storage(
+                "refshade uints",
+                bytemuck::cast_slice(&batch.uints[first * us..(first + rows) * us]),
+            )
+        });
+        (reals, uints)
+    }
+
     fn params(&self, count: u32, width: u32) -> wgpu::Buffer {
         self.device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -630,22 +653,11 @@ impl Gpu {
         let pipeline = self.compute_pipeline(&sig.name, &compute_wrapper(library, sig))?;
         let build_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
-        let (rs, us, os) = (sig.real_slots(), sig.uint_slots(), sig.output.len());
+        let os = sig.output.len();
         let mut out = Vec::with_capacity(batch.len() * os);
         for first in (0..batch.len()).step_by(CHUNK_ROWS) {
             let rows = CHUNK_ROWS.min(batch.len() - first);
-            let reals: Vec<f32> = batch.reals[first * rs..(first + rows) * rs]
-                .iter()
-                .map(|x| *x as f32)
-                .collect();
-            let reals =
-                (rs > 0).then(|| self.storage("refshade reals", bytemuck::cast_slice(&reals)));
-            let uints = (us > 0).then(|| {
-                self.storage(
-                    "refshade uints",
-                    bytemuck::cast_slice(&batch.uints[first * us..(first + rows) * us]),
-                )
-            });
+            let (reals, uints) = self.upload_rows(batch, first, rows);
             let size = (rows * os * 4) as u64;
             let output = self.device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("refshade out"),
@@ -803,23 +815,12 @@ impl Gpu {
                 message: e.to_string(),
             });
         }
-        let (rs, us, os) = (sig.real_slots(), sig.uint_slots(), sig.output.len());
+        let os = sig.output.len();
         let mut out = Vec::with_capacity(batch.len() * os);
         for first in (0..batch.len()).step_by(CHUNK_ROWS) {
             let rows = CHUNK_ROWS.min(batch.len() - first);
             let height = (rows as u32).div_ceil(FRAGMENT_WIDTH);
-            let reals: Vec<f32> = batch.reals[first * rs..(first + rows) * rs]
-                .iter()
-                .map(|x| *x as f32)
-                .collect();
-            let reals =
-                (rs > 0).then(|| self.storage("refshade reals", bytemuck::cast_slice(&reals)));
-            let uints = (us > 0).then(|| {
-                self.storage(
-                    "refshade uints",
-                    bytemuck::cast_slice(&batch.uints[first * us..(first + rows) * us]),
-                )
-            });
+            let (reals, uints) = self.upload_rows(batch, first, rows);
             let params = self.params(rows as u32, FRAGMENT_WIDTH);
             let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: None,
