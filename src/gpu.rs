@@ -659,13 +659,7 @@ impl Gpu {
             let rows = CHUNK_ROWS.min(batch.len() - first);
             let (reals, uints) = self.upload_rows(batch, first, rows);
             let size = (rows * os * 4) as u64;
-            let output = self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("refshade out"),
-                size,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-                mapped_at_creation: false,
-            });
-            let staging = self.staging(size);
+            let (output, staging) = self.output_buffers(size);
             let params = self.params(rows as u32, 0);
             let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: None,
@@ -694,6 +688,17 @@ impl Gpu {
                 run_s: start.elapsed().as_secs_f64(),
             },
         ))
+    }
+
+    /// A storage buffer of `size` bytes for results, and its read-back twin.
+    fn output_buffers(&self, size: u64) -> (wgpu::Buffer, wgpu::Buffer) {
+        let output = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("refshade out"),
+            size,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        (output, self.staging(size))
     }
 
     fn staging(&self, size: u64) -> wgpu::Buffer {
@@ -742,13 +747,7 @@ impl Gpu {
         }
         let pipeline = self.compute_pipeline(&sig.name, &source)?;
         let size = (kept.len() * sig.output.len() * 4) as u64;
-        let output = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("refshade out"),
-            size,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let staging = self.staging(size);
+        let (output, staging) = self.output_buffers(size);
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
             layout: &pipeline.get_bind_group_layout(0),
