@@ -341,19 +341,29 @@ pub struct Inputs<T> {
     pub uints: Vec<u32>,
 }
 
+/// How many reals (scalars and vector components) one call of a function of these
+/// arguments takes.
+pub fn real_slots(args: &[Arg]) -> usize {
+    args.iter()
+        .filter(|a| a.shape != Shape::Uint)
+        .map(|a| a.shape.len())
+        .sum()
+}
+
+/// How many `u32`s one call of a function of these arguments takes.
+pub fn uint_slots(args: &[Arg]) -> usize {
+    args.iter().filter(|a| a.shape == Shape::Uint).count()
+}
+
 impl Entry {
     /// How many reals one call takes.
     pub fn real_slots(&self) -> usize {
-        self.args
-            .iter()
-            .filter(|a| a.shape != Shape::Uint)
-            .map(|a| a.shape.len())
-            .sum()
+        real_slots(self.args)
     }
 
     /// How many `u32`s one call takes.
     pub fn uint_slots(&self) -> usize {
-        self.args.iter().filter(|a| a.shape == Shape::Uint).count()
+        uint_slots(self.args)
     }
 
     /// The arguments given positionally on the command line.

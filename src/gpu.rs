@@ -111,15 +111,11 @@ impl Signature {
     }
 
     fn real_slots(&self) -> usize {
-        self.args
-            .iter()
-            .filter(|a| a.shape != Shape::Uint)
-            .map(|a| a.shape.len())
-            .sum()
+        crate::catalogue::real_slots(&self.args)
     }
 
     fn uint_slots(&self) -> usize {
-        self.args.iter().filter(|a| a.shape == Shape::Uint).count()
+        crate::catalogue::uint_slots(&self.args)
     }
 
     /// The call `name(args…)` reading row `r` (reals) and `u` (integers) through `real(k)`

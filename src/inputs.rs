@@ -22,17 +22,11 @@ pub struct Batch {
 impl Batch {
     /// An empty batch for a function of these arguments.
     pub fn new(args: &[Arg]) -> Batch {
-        let real_slots = args
-            .iter()
-            .filter(|a| a.shape != Shape::Uint)
-            .map(|a| a.shape.len())
-            .sum();
-        let uint_slots = args.iter().filter(|a| a.shape == Shape::Uint).count();
         Batch {
             reals: Vec::new(),
             uints: Vec::new(),
-            real_slots,
-            uint_slots,
+            real_slots: crate::catalogue::real_slots(args),
+            uint_slots: crate::catalogue::uint_slots(args),
         }
     }
 

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use clap::Args;
 use refshade::catalogue::{self, CATALOGUE};
-use refshade::gpu::{self, ErrorReport, FunctionReport, Gpu, GpuError, Plan};
+use refshade::gpu::{self, ErrorReport, FunctionReport, Gpu, Plan};
 use serde_json::{json, Value};
 
 /// The functions that also run through the fragment stage by default.
@@ -61,10 +61,6 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     }
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
-        Err(e @ GpuError::NoAdapter { .. }) if args.require_gpu => {
-            eprintln!("refshade: {e}");
-            return ExitCode::from(3);
-        }
         Err(e) if args.require_gpu => {
             eprintln!("refshade: {e}");
             return ExitCode::from(3);
