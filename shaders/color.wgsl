@@ -28,3 +28,35 @@ fn linear_to_srgb(c: f32) -> f32 {
     }
     return 1.055 * pow(x, 1.0 / 2.4) - 0.055;
 }
+
+// Authored colour to linear: transfer 0 = gamma 2.2, 1 = exact sRGB, otherwise linear
+// (clamped to [0, 1] like the others).
+fn decode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
+    switch transfer {
+        case 0u: {
+            return vec3<f32>(gamma_to_linear(c.x), gamma_to_linear(c.y), gamma_to_linear(c.z));
+        }
+        case 1u: {
+            return vec3<f32>(srgb_to_linear(c.x), srgb_to_linear(c.y), srgb_to_linear(c.z));
+        }
+        default: {
+            return saturate(c);
+        }
+    }
+}
+
+// Linear colour to display: transfer 0 = gamma 2.2, 1 = exact sRGB, otherwise linear, which
+// keeps HDR values (clamped to [0, 1e18], NaN to 0).
+fn encode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
+    switch transfer {
+        case 0u: {
+            return vec3<f32>(linear_to_gamma(c.x), linear_to_gamma(c.y), linear_to_gamma(c.z));
+        }
+        case 1u: {
+            return vec3<f32>(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z));
+        }
+        default: {
+            return clamp(c, vec3<f32>(0.0), vec3<f32>(1e18));
+        }
+    }
+}

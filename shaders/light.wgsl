@@ -19,3 +19,57 @@ fn spot_falloff(cos_theta: f32, cos_outer: f32, cos_inner: f32) -> f32 {
     let t = saturate((c - outer) / max(inner - outer, 1e-4));
     return t * t;
 }
+
+// The most lights one pass takes: the length of LightList's array.
+const REFSHADE_MAX_LIGHTS: u32 = 100u;
+
+// A punctual light [KHR_lights_punctual]; 64 bytes, the layout of uniform and storage
+// buffers. kind: 0 directional, 1 point, 2 spot; other codes emit nothing.
+struct PunctualLight {
+    position: vec3<f32>,
+    kind: u32,
+    direction: vec3<f32>,   // the direction the light travels
+    range: f32,             // influence radius of distance_falloff
+    color: vec3<f32>,       // display-encoded
+    intensity: f32,         // linear
+    cos_outer: f32,
+    cos_inner: f32,
+}
+
+// Up to REFSHADE_MAX_LIGHTS lights; the loop leaves at count.
+struct LightList {
+    count: u32,
+    lights: array<PunctualLight, 100>,
+}
+
+// Light arriving at a point: unit direction towards it (zero when none), and irradiance at
+// normal incidence.
+struct Incidence {
+    l: vec3<f32>,
+    radiance: vec3<f32>,
+}
+
+fn refshade_normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
+    let len2 = dot(v, v);
+    return select(vec3<f32>(0.0), v / sqrt(len2), len2 > 0.0 && len2 < 3.0e38);
+}
+
+// decode(colour) intensity, times distance_falloff (point, spot) and spot_falloff (spot).
+fn light_incidence(light: PunctualLight, position: vec3<f32>, transfer: u32) -> Incidence {
+    let emitted = decode_color(light.color, transfer) * clamp(light.intensity, 0.0, 1e18);
+    let axis = refshade_normalize_or_zero(light.direction);
+    if light.kind == 0u {
+        return Incidence(-axis, emitted);
+    }
+    if light.kind > 2u {
+        return Incidence(vec3<f32>(0.0), vec3<f32>(0.0));
+    }
+    let to_light = light.position - position;
+    let d2 = dot(to_light, to_light);
+    let l = refshade_normalize_or_zero(to_light);
+    var attenuation = distance_falloff(sqrt(d2), light.range);
+    if light.kind == 2u {
+        attenuation = attenuation * spot_falloff(-dot(l, axis), light.cos_outer, light.cos_inner);
+    }
+    return Incidence(l, emitted * attenuation);
+}

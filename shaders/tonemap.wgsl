@@ -104,3 +104,28 @@ fn khr_pbr_neutral(rgb: vec3<f32>) -> vec3<f32> {
     let g = 1.0 / (t + 1.0);
     return shifted * (new_peak / peak * g) + vec3<f32>(new_peak * (t / (t + 1.0)));
 }
+
+// One entry for every operator, by code: 0 uncharted2, 1 aces-narkowicz, 2 aces-hill,
+// 3 reinhard, 4 khr-pbr-neutral, otherwise none (clamp to [0, 1e18], NaN to 0: HDR output).
+fn tonemap(rgb: vec3<f32>, tonemapper: u32) -> vec3<f32> {
+    switch tonemapper {
+        case 0u: {
+            return vec3<f32>(uncharted2(rgb.x), uncharted2(rgb.y), uncharted2(rgb.z));
+        }
+        case 1u: {
+            return vec3<f32>(aces_narkowicz(rgb.x), aces_narkowicz(rgb.y), aces_narkowicz(rgb.z));
+        }
+        case 2u: {
+            return aces_hill(rgb);
+        }
+        case 3u: {
+            return vec3<f32>(reinhard(rgb.x), reinhard(rgb.y), reinhard(rgb.z));
+        }
+        case 4u: {
+            return khr_pbr_neutral(rgb);
+        }
+        default: {
+            return clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
+        }
+    }
+}

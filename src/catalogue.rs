@@ -10,7 +10,7 @@ use core::fmt;
 
 use crate::real::{Alpha, Components, Real, Roughness};
 use crate::wgsl::Module;
-use crate::{brdf, color, ibl, light, normal, tonemap};
+use crate::{blend, brdf, color, ibl, light, material, normal, shade, tonemap};
 
 /// The type of an argument or a result, as WGSL spells it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -969,6 +969,28 @@ pub static CATALOGUE: &[Entry] = &[
         gpu_tolerance: Some(Tolerance::new(16.0, 0.0)),
         eval: eval!(a => color::linear_to_srgb(a.real())),
     },
+    Entry {
+        name: "decode_color",
+        module: Module::Color,
+        args: &[arg("c", Vec3, Display), Arg::option("transfer", Choice(color::TRANSFERS), 0)],
+        output: Vec3,
+        formula: "per channel: gamma_to_linear | srgb_to_linear | saturate, by transfer",
+        source: "the seed renderer (gamma); IEC 61966-2-1 (sRGB)",
+        tolerance: Tolerance::new(12.0, 0.0),
+        gpu_tolerance: Some(Tolerance::new(48.0, 0.0)),
+        eval: eval!(a => color::decode_color::<T>(a.vec3(), a.uint())),
+    },
+    Entry {
+        name: "encode_color",
+        module: Module::Color,
+        args: &[arg("c", Vec3, Display), Arg::option("transfer", Choice(color::TRANSFERS), 0)],
+        output: Vec3,
+        formula: "per channel: linear_to_gamma | linear_to_srgb | clamp(c, 0, 1e18), by transfer",
+        source: "the seed renderer (gamma); IEC 61966-2-1 (sRGB)",
+        tolerance: Tolerance::new(12.0, 0.0),
+        gpu_tolerance: Some(Tolerance::new(16.0, 0.0)),
+        eval: eval!(a => color::encode_color::<T>(a.vec3(), a.uint())),
+    },
     // ---- tonemap ----
     Entry {
         name: "hable",
@@ -1046,6 +1068,17 @@ pub static CATALOGUE: &[Entry] = &[
         tolerance: Tolerance::new(6.0, 2e-7),
         gpu_tolerance: None,
         eval: eval!(a => tonemap::khr_pbr_neutral::<T>(a.vec3())),
+    },
+    Entry {
+        name: "tonemap",
+        module: Module::Tonemap,
+        args: &[RGB_HDR, Arg::option("tonemapper", Choice(tonemap::TONEMAPPERS), 0)],
+        output: Vec3,
+        formula: "uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | clamp(rgb, 0, 1e18), by tonemapper",
+        source: "Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024",
+        tolerance: Tolerance::new(16.0, 6e-7),
+        gpu_tolerance: None,
+        eval: eval!(a => tonemap::tonemap::<T>(a.vec3(), a.uint())),
     },
     // ---- ibl ----
     Entry {
@@ -1233,6 +1266,64 @@ pub static CATALOGUE: &[Entry] = &[
         tolerance: Tolerance::new(8.0, 1e-6),
         gpu_tolerance: None,
         eval: eval!(a => light::spot_falloff(a.real(), a.real(), a.real())),
+    },
+    // ---- material ----
+    Entry {
+        name: "metallic_roughness_from_packed",
+        module: Module::Material,
+        args: &[arg("texel", Vec3, Reflectance)],
+        output: Vec2,
+        formula: "(saturate(texel.b), saturate(texel.g)) = (metallic, roughness)",
+        source: "glTF 2.0 metallicRoughnessTexture",
+        tolerance: Tolerance::new(0.0, 0.0),
+        gpu_tolerance: None,
+        eval: eval!(a => material::metallic_roughness_from_packed::<T>(a.vec3())),
+    },
+    // ---- shade ----
+    Entry {
+        name: "display_color",
+        module: Module::Shade,
+        args: &[RGB_HDR, Arg::option("tonemapper", Choice(tonemap::TONEMAPPERS), 0), Arg::option("transfer", Choice(color::TRANSFERS), 0)],
+        output: Vec3,
+        formula: "encode_color(tonemap(rgb, tonemapper), transfer)",
+        source: "the seed renderer (Uncharted 2, gamma 2.2)",
+        tolerance: Tolerance::new(24.0, 6e-7),
+        gpu_tolerance: Some(Tolerance::new(32.0, 6e-7)),
+        eval: eval!(a => shade::display_color::<T>(a.vec3(), a.uint(), a.uint())),
+    },
+    // ---- blend ----
+    Entry {
+        name: "blend_over",
+        module: Module::Blend,
+        args: &[arg("src", Vec3, Reflectance), arg("src_alpha", Scalar, Reflectance), arg("dst", Vec3, Reflectance)],
+        output: Vec3,
+        formula: "src a + dst (1 − a)  (SrcAlpha, OneMinusSrcAlpha)",
+        source: "Porter and Duff 1984",
+        tolerance: Tolerance::new(4.0, 1e-7),
+        gpu_tolerance: None,
+        eval: eval!(a => blend::blend_over::<T>(a.vec3(), a.real(), a.vec3())),
+    },
+    Entry {
+        name: "blend_premultiplied",
+        module: Module::Blend,
+        args: &[arg("src", Vec3, Reflectance), arg("src_alpha", Scalar, Reflectance), arg("dst", Vec3, Reflectance)],
+        output: Vec3,
+        formula: "src + dst (1 − a)  (One, OneMinusSrcAlpha)",
+        source: "Porter and Duff 1984",
+        tolerance: Tolerance::new(4.0, 1e-7),
+        gpu_tolerance: None,
+        eval: eval!(a => blend::blend_premultiplied::<T>(a.vec3(), a.real(), a.vec3())),
+    },
+    Entry {
+        name: "blend_over_alpha",
+        module: Module::Blend,
+        args: &[arg("src_alpha", Scalar, Reflectance), arg("dst_alpha", Scalar, Reflectance)],
+        output: Scalar,
+        formula: "a + d (1 − a)  (alpha: One, OneMinusSrcAlpha)",
+        source: "Porter and Duff 1984",
+        tolerance: Tolerance::new(4.0, 1e-7),
+        gpu_tolerance: None,
+        eval: eval!(a => blend::blend_over_alpha(a.real(), a.real())),
     },
 ];
 

@@ -4,7 +4,7 @@
 //! clamps its input to `[0, 1]` first, as a render target does; NaN becomes 0. Without the
 //! clamp, `c^2.2` of a large finite input would overflow `f32`.
 
-use crate::real::Real;
+use crate::real::{Real, Vector3};
 
 /// The seed renderer's display gamma.
 pub const DISPLAY_GAMMA: f64 = 2.2;
@@ -40,5 +40,34 @@ pub fn linear_to_srgb<T: Real>(c: T) -> T {
         c * T::lit(12.92)
     } else {
         T::lit(1.055) * c.powf(T::lit(1.0 / 2.4)) - T::lit(0.055)
+    }
+}
+
+/// The transfer functions of the `transfer` arguments, by code: 0 = the seed's gamma 2.2,
+/// 1 = exact sRGB, 2 = linear (no transfer).
+pub const TRANSFERS: &[&str] = &["gamma", "srgb", "linear"];
+
+/// An authored (display-encoded) colour made linear with the transfer function `transfer`
+/// of [`TRANSFERS`]: [`gamma_to_linear`], [`srgb_to_linear`] or none. Each channel is
+/// clamped to `[0, 1]` first, linear included; codes past 2 are taken as linear.
+#[inline]
+pub fn decode_color<T: Real>(c: T::Vec3, transfer: u32) -> T::Vec3 {
+    match transfer {
+        0 => c.map(gamma_to_linear),
+        1 => c.map(srgb_to_linear),
+        _ => c.saturate(),
+    }
+}
+
+/// A linear colour encoded for display with `transfer` of [`TRANSFERS`]: [`linear_to_gamma`],
+/// [`linear_to_srgb`] (both clamp to `[0, 1]`), or linear, which only clamps to
+/// `[0, RADIANCE_CAP]` (NaN to 0) so that HDR output stays HDR. Codes past 2 are taken as
+/// linear.
+#[inline]
+pub fn encode_color<T: Real>(c: T::Vec3, transfer: u32) -> T::Vec3 {
+    match transfer {
+        0 => c.map(linear_to_gamma),
+        1 => c.map(linear_to_srgb),
+        _ => c.map(|x| x.clamp_to(T::ZERO, T::lit(crate::ibl::RADIANCE_CAP))),
     }
 }

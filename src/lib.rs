@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod blend;
 pub mod brdf;
 pub mod catalogue;
 pub mod color;
@@ -11,9 +12,11 @@ pub mod ibl;
 pub mod inputs;
 pub mod light;
 pub mod lut;
+pub mod material;
 pub mod measure;
 pub mod normal;
 pub mod real;
+pub mod shade;
 pub mod tonemap;
 pub mod wgsl;
 

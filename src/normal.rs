@@ -10,27 +10,8 @@ use crate::real::{Real, Vector2, Vector3};
 pub const GREEN_CONVENTIONS: &[&str] = &["opengl", "directx"];
 
 #[inline]
-fn cross<T: Real>(a: T::Vec3, b: T::Vec3) -> T::Vec3 {
-    T::Vec3::new(
-        a.y() * b.z() - a.z() * b.y(),
-        a.z() * b.x() - a.x() * b.z(),
-        a.x() * b.y() - a.y() * b.x(),
-    )
-}
-
-#[inline]
 fn positive_finite<T: Real>(x: T) -> bool {
     x > T::ZERO && x.is_finite()
-}
-
-#[inline]
-fn normalize_or<T: Real>(v: T::Vec3, fallback: T::Vec3) -> T::Vec3 {
-    let len2 = v.dot(v);
-    if positive_finite(len2) {
-        v / len2.sqrt()
-    } else {
-        fallback
-    }
 }
 
 /// The tangent-space normal of a texel: 2 · texel − 1, with green negated for DirectX maps.
@@ -68,8 +49,8 @@ pub fn perturb_normal<T: Real>(
     if !positive_finite(det.max(-det)) {
         return n;
     }
-    let dp_dy_perp = cross::<T>(dp_dy, n);
-    let dp_dx_perp = cross::<T>(n, dp_dx);
+    let dp_dy_perp = dp_dy.cross(n);
+    let dp_dx_perp = n.cross(dp_dx);
     let t = dp_dy_perp * duv_dx.x() + dp_dx_perp * duv_dy.x();
     let b = dp_dy_perp * duv_dx.y() + dp_dx_perp * duv_dy.y();
     let scale2 = t.dot(t).max(b.dot(b));
@@ -79,7 +60,7 @@ pub fn perturb_normal<T: Real>(
     // Scale-invariant frame: both axes by the same 1/√max(|T|², |B|²).
     let inv = T::ONE / scale2.sqrt();
     let m = unpack::<T>(texel, green);
-    normalize_or::<T>(t * (inv * m.x()) + b * (inv * m.y()) + n * m.z(), n)
+    (t * (inv * m.x()) + b * (inv * m.y()) + n * m.z()).normalize_or(n)
 }
 
 /// Perturbs the unit geometric normal `n` with a vertex tangent `tangent` and handedness `w`
@@ -102,7 +83,7 @@ pub fn perturb_normal_tangent<T: Real>(
     }
     let t = t / len2.sqrt();
     let sign = if w < T::ZERO { -T::ONE } else { T::ONE };
-    let b = cross::<T>(n, t) * sign;
+    let b = n.cross(t) * sign;
     let m = unpack::<T>(texel, green);
-    normalize_or::<T>(t * m.x() + b * m.y() + n * m.z(), n)
+    (t * m.x() + b * m.y() + n * m.z()).normalize_or(n)
 }

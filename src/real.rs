@@ -59,6 +59,12 @@ pub trait Real:
     fn sin(self) -> Self;
     /// Cosine of an angle in radians.
     fn cos(self) -> Self;
+    /// The arc cosine in `[0, π]`; NaN outside `[−1, 1]`.
+    fn acos(self) -> Self;
+    /// The angle of the point (x, y) = (`other`, `self`) in `[−π, π]` (WGSL's `atan2(y, x)`).
+    fn atan2(self, other: Self) -> Self;
+    /// The largest integer not above `self`.
+    fn floor(self) -> Self;
     /// The smaller of two values; a NaN operand yields the other one (IEEE minNum).
     fn min(self, other: Self) -> Self;
     /// The larger of two values; a NaN operand yields the other one (IEEE maxNum).
@@ -138,6 +144,26 @@ pub trait Vector3<T: Real>:
     fn saturate(self) -> Self {
         self.map(T::saturate)
     }
+    /// The cross product, as WGSL's `cross`.
+    #[inline]
+    fn cross(self, other: Self) -> Self {
+        Self::new(
+            self.y() * other.z() - self.z() * other.y(),
+            self.z() * other.x() - self.x() * other.z(),
+            self.x() * other.y() - self.y() * other.x(),
+        )
+    }
+    /// `self` scaled to unit length, or `fallback` where its squared length is zero or not
+    /// finite.
+    #[inline]
+    fn normalize_or(self, fallback: Self) -> Self {
+        let len2 = self.dot(self);
+        if len2 > T::ZERO && len2.is_finite() {
+            self / len2.sqrt()
+        } else {
+            fallback
+        }
+    }
 }
 
 /// A value that flattens to at most three scalar components (a scalar, a `Vec2` or a `Vec3`).
@@ -187,6 +213,18 @@ macro_rules! impl_real {
             #[inline]
             fn cos(self) -> Self {
                 $t::cos(self)
+            }
+            #[inline]
+            fn acos(self) -> Self {
+                $t::acos(self)
+            }
+            #[inline]
+            fn atan2(self, other: Self) -> Self {
+                $t::atan2(self, other)
+            }
+            #[inline]
+            fn floor(self) -> Self {
+                $t::floor(self)
             }
             #[inline]
             fn min(self, other: Self) -> Self {

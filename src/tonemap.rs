@@ -164,3 +164,29 @@ pub fn khr_pbr_neutral<T: Real>(rgb: T::Vec3) -> T::Vec3 {
     let g = T::ONE / (t + T::ONE);
     c * (new_peak / peak * g) + T::Vec3::splat(new_peak * (t / (t + T::ONE)))
 }
+
+/// The operators of [`tonemap`]'s `tonemapper` argument, by code.
+pub const TONEMAPPERS: &[&str] = &[
+    "uncharted2",
+    "aces-narkowicz",
+    "aces-hill",
+    "reinhard",
+    "khr-pbr-neutral",
+    "none",
+];
+
+/// The tone mapper `tonemapper` of [`TONEMAPPERS`] applied to a linear colour, per channel for
+/// the scalar curves. `none` (code 5, and any code past it) only clamps to `[0, HDR_CAP]`,
+/// NaN to 0: the one operator here whose result may exceed 1, for HDR output and furnace
+/// tests.
+#[inline]
+pub fn tonemap<T: Real>(rgb: T::Vec3, tonemapper: u32) -> T::Vec3 {
+    match tonemapper {
+        0 => rgb.map(uncharted2),
+        1 => rgb.map(aces_narkowicz),
+        2 => aces_hill::<T>(rgb),
+        3 => rgb.map(reinhard),
+        4 => khr_pbr_neutral::<T>(rgb),
+        _ => rgb.map(hdr_input),
+    }
+}

@@ -20,19 +20,29 @@ pub enum Module {
     Ibl,
     /// `normal.wgsl`: normal mapping.
     Normal,
-    /// `light.wgsl`: punctual light falloffs.
+    /// `light.wgsl`: punctual lights, their falloffs and the light list. Needs `color`.
     Light,
+    /// `material.wgsl`: material factors, texels and the linear surface. Needs `color`.
+    Material,
+    /// `shade.wgsl`: the per-fragment model, indirect + direct + emission, tone mapped.
+    /// Needs every module above.
+    Shade,
+    /// `blend.wgsl`: the blend equations of alpha compositing.
+    Blend,
 }
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 6] = [
+    pub const ALL: [Module; 9] = [
         Module::Color,
         Module::Tonemap,
         Module::Brdf,
         Module::Ibl,
         Module::Normal,
         Module::Light,
+        Module::Material,
+        Module::Shade,
+        Module::Blend,
     ];
 
     /// The module's name, as in `shaders/<name>.wgsl`.
@@ -44,6 +54,9 @@ impl Module {
             Module::Ibl => "ibl",
             Module::Normal => "normal",
             Module::Light => "light",
+            Module::Material => "material",
+            Module::Shade => "shade",
+            Module::Blend => "blend",
         }
     }
 
@@ -56,14 +69,27 @@ impl Module {
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
             Module::Normal => include_str!("../shaders/normal.wgsl"),
             Module::Light => include_str!("../shaders/light.wgsl"),
+            Module::Material => include_str!("../shaders/material.wgsl"),
+            Module::Shade => include_str!("../shaders/shade.wgsl"),
+            Module::Blend => include_str!("../shaders/blend.wgsl"),
         }
     }
 
     /// The modules whose functions this one calls, directly.
     pub fn dependencies(self) -> &'static [Module] {
         match self {
-            Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Light => &[],
+            Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
             Module::Ibl => &[Module::Brdf],
+            Module::Light | Module::Material => &[Module::Color],
+            Module::Shade => &[
+                Module::Color,
+                Module::Tonemap,
+                Module::Brdf,
+                Module::Ibl,
+                Module::Normal,
+                Module::Light,
+                Module::Material,
+            ],
         }
     }
 
@@ -76,6 +102,25 @@ impl Module {
 /// Public WGSL functions that only a fragment shader can call (they take screen-space
 /// derivatives), so they have no catalogue entry: each wraps one that has.
 pub const FRAGMENT_ONLY: &[&str] = &["fragment_perturb_normal"];
+
+/// Public functions, in Rust and WGSL alike, that take or return the structures of the
+/// material, light and shade modules, which the catalogue's shapes do not spell: the
+/// catalogue covers the functions they compose, and `refshade render` compares them on whole
+/// images, CPU against GPU.
+pub const COMPOSITE: &[&str] = &[
+    "light_incidence",
+    "neutral_material_texels",
+    "resolve_material",
+    "shade_light",
+    "shade_lights",
+    "shade_indirect",
+    "shade_radiance",
+    "shade_fragment",
+];
+
+/// Public Rust functions of a module with no WGSL twin because the host does that part: the
+/// draw order of transparent objects is sorted on the CPU.
+pub const HOST_ONLY: &[&str] = &["draw_order"];
 
 /// The source of `modules` and of all they depend on, each once, in dependency order,
 /// ready to prepend to a shader that calls them.

@@ -35,6 +35,36 @@ fn rows(m: [[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
     m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
 }
 
+/// Another function's reference, for the ones that dispatch by a code.
+fn by_name(name: &str, r: &[f64], u: &[u32]) -> Vec<f64> {
+    let refs = references();
+    let (_, f) = refs.iter().find(|(n, _)| *n == name).unwrap();
+    f(r, u)
+}
+
+fn encode(c: &[f64], transfer: u32) -> Vec<f64> {
+    match ["linear_to_gamma", "linear_to_srgb"].get(transfer as usize) {
+        // The display encodings take [0, 1], as a render target does (documented clamp).
+        Some(name) => c
+            .iter()
+            .map(|x| by_name(name, &[x.clamp(0.0, 1.0)], &[])[0])
+            .collect(),
+        None => c.iter().map(|x| x.clamp(0.0, 1e18)).collect(),
+    }
+}
+
+fn tonemap(c: &[f64], code: u32) -> Vec<f64> {
+    let per_channel = |name: &str| c.iter().map(|x| by_name(name, &[*x], &[])[0]).collect();
+    match code {
+        0 => per_channel("uncharted2"),
+        1 => per_channel("aces_narkowicz"),
+        2 => by_name("aces_hill", c, &[]),
+        3 => per_channel("reinhard"),
+        4 => by_name("khr_pbr_neutral", c, &[]),
+        _ => c.iter().map(|x| x.clamp(0.0, 1e18)).collect(),
+    }
+}
+
 fn references() -> Vec<(&'static str, Reference)> {
     vec![
         ("d_ggx", |r, _| vec![d_ggx(r[0], r[1])]),
@@ -258,6 +288,30 @@ fn references() -> Vec<(&'static str, Reference)> {
                 .to_array()
                 .to_vec()
         }),
+        ("decode_color", |r, u| {
+            let curve = ["gamma_to_linear", "srgb_to_linear"].get(u[0] as usize);
+            (0..3)
+                .map(|c| match curve {
+                    Some(name) => by_name(name, &[r[c]], &[])[0],
+                    None => r[c].clamp(0.0, 1.0),
+                })
+                .collect()
+        }),
+        ("encode_color", |r, u| encode(&r[..3], u[0])),
+        ("tonemap", |r, u| tonemap(&r[..3], u[0])),
+        ("metallic_roughness_from_packed", |r, _| vec![r[2], r[1]]),
+        ("display_color", |r, u| {
+            encode(&tonemap(&r[..3], u[0]), u[1])
+        }),
+        ("blend_over", |r, _| {
+            (0..3)
+                .map(|c| r[c] * r[3] + r[4 + c] * (1.0 - r[3]))
+                .collect()
+        }),
+        ("blend_premultiplied", |r, _| {
+            (0..3).map(|c| r[c] + r[4 + c] * (1.0 - r[3])).collect()
+        }),
+        ("blend_over_alpha", |r, _| vec![r[0] + r[1] * (1.0 - r[0])]),
         ("distance_falloff", |r, _| {
             let (d, radius) = (r[0], r[1]);
             vec![(1.0 - (d / radius).powi(4)).clamp(0.0, 1.0).powi(2) / (d * d + 1.0)]

@@ -57,6 +57,7 @@ fn every_module_validates_alone_with_its_dependencies_and_all_together() {
 fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
     let module = validate("all", &wgsl::all());
     let mut public: Vec<String> = Vec::new();
+    let mut composite: Vec<String> = Vec::new();
     for (_, f) in module.functions.iter() {
         let name = f.name.clone().unwrap_or_default();
         if name.starts_with("refshade_") {
@@ -64,6 +65,10 @@ fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
         }
         if wgsl::FRAGMENT_ONLY.contains(&name.as_str()) {
             continue; // needs derivatives: wraps a catalogue function for fragment shaders
+        }
+        if wgsl::COMPOSITE.contains(&name.as_str()) {
+            composite.push(name);
+            continue; // takes structures: compared on whole images by `refshade render`
         }
         let args: Vec<String> = f
             .arguments
@@ -89,6 +94,12 @@ fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
         let want_names: Vec<&str> = entry.args.iter().map(|a| a.name).collect();
         assert_eq!(names, want_names, "{name}: argument names");
         public.push(name);
+    }
+    for name in wgsl::COMPOSITE {
+        assert!(
+            composite.iter().any(|n| n == name),
+            "composite {name} has no WGSL function"
+        );
     }
     for entry in CATALOGUE {
         assert!(
@@ -117,6 +128,7 @@ fn catalogue_and_rust_modules_name_the_same_functions() {
             .lines()
             .filter_map(|l| l.strip_prefix("pub fn "))
             .map(|l| l.split(['<', '(']).next().unwrap())
+            .filter(|name| !wgsl::COMPOSITE.contains(name) && !wgsl::HOST_ONLY.contains(name))
             .collect();
         let listed: Vec<&str> = CATALOGUE
             .iter()

@@ -1,0 +1,87 @@
+// refshade shade.wgsl: the per-fragment model of a metallic-roughness renderer. Twin of
+// src/shade.rs. Needs color, tonemap, brdf, ibl, light and material. The texture reads stay
+// with the caller: IndirectLight carries what it read.
+
+// What a fragment read from the image-based light: prefiltered radiance towards
+// reflect(-v, n) at lod roughness_to_lod(r, levels), irradiance E(n), and the DFG LUT's
+// (scale, bias) at dfg_lut_uv(n.v, r).
+struct IndirectLight {
+    prefiltered: vec3<f32>,
+    irradiance: vec3<f32>,
+    dfg: vec2<f32>,
+}
+
+// transfer: of the authored colours (0 gamma, 1 sRGB, 2 linear); multiscatter: 1 = the
+// multiple-scattering split sum [Fdez-Aguera 2019]; tonemap: a code of `tonemap`; output: the
+// transfer of the written colour.
+struct ShadeOptions {
+    transfer: u32,
+    multiscatter: u32,
+    tonemap: u32,
+    output: u32,
+}
+
+// f0 = mix(0.04, albedo, metallic), as two non-negative terms.
+fn refshade_base_reflectance(surface: MaterialSurface) -> vec3<f32> {
+    let m = saturate(surface.metallic);
+    return vec3<f32>(0.04 * (1.0 - m)) + saturate(surface.albedo) * m;
+}
+
+// One light [Karis 2013]: brdf_metallic_roughness E n.l; 0 from below the surface.
+fn shade_light(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, incidence: Incidence) -> vec3<f32> {
+    let l = incidence.l;
+    let n_dot_l = dot(n, l);
+    if !(n_dot_l > 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let h = refshade_normalize_or(v + l, n);
+    let f = brdf_metallic_roughness(surface.albedo, surface.metallic, surface.roughness, dot(n, v), n_dot_l, saturate(dot(n, h)), saturate(dot(v, h)));
+    return f * incidence.radiance * min(n_dot_l, 1.0);
+}
+
+// Direct light: the first `count` lights (at most REFSHADE_MAX_LIGHTS), in order.
+fn shade_lights(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, position: vec3<f32>, lights: LightList, transfer: u32) -> vec3<f32> {
+    let count = min(lights.count, REFSHADE_MAX_LIGHTS);
+    var sum = vec3<f32>(0.0);
+    for (var i = 0u; i < count; i++) {
+        sum += shade_light(surface, n, v, light_incidence(lights.lights[i], position, transfer));
+    }
+    return sum;
+}
+
+// Indirect light by the split sum [Karis 2013], times occlusion. Single scattering:
+// specular_ibl + (1 - F_r)(1 - metallic) diffuse_ibl. Multiple scattering
+// [Fdez-Aguera 2019]: E = multiscatter_ibl weights the prefiltered radiance, (1 - E)(1 - m)
+// the diffuse.
+fn shade_indirect(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect: IndirectLight, multiscatter: u32) -> vec3<f32> {
+    let n_dot_v = clamp(dot(n, v), REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
+    let f0 = refshade_base_reflectance(surface);
+    let diffuse_weight = 1.0 - saturate(surface.metallic);
+    let diffuse = diffuse_ibl(surface.albedo, indirect.irradiance);
+    var light: vec3<f32>;
+    if multiscatter == 1u {
+        let e = multiscatter_ibl(f0, indirect.dfg);
+        let prefiltered = clamp(indirect.prefiltered, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
+        light = prefiltered * e + diffuse * max(vec3<f32>(1.0) - e, vec3<f32>(0.0)) * diffuse_weight;
+    } else {
+        let f = fresnel_schlick_roughness(f0, n_dot_v, surface.roughness);
+        light = specular_ibl(indirect.prefiltered, f0, n_dot_v, surface.roughness, indirect.dfg) + diffuse * (vec3<f32>(1.0) - f) * diffuse_weight;
+    }
+    return light * saturate(surface.occlusion);
+}
+
+// Linear colour for display: tonemap, then encode_color.
+fn display_color(rgb: vec3<f32>, tonemapper: u32, transfer: u32) -> vec3<f32> {
+    return encode_color(tonemap(rgb, tonemapper), transfer);
+}
+
+// Linear radiance towards v: indirect + direct + emission.
+fn shade_radiance(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, position: vec3<f32>, lights: LightList, indirect: IndirectLight, options: ShadeOptions) -> vec3<f32> {
+    return shade_indirect(surface, n, v, indirect, options.multiscatter) + shade_lights(surface, n, v, position, lights, options.transfer) + surface.emissive;
+}
+
+// The fragment's display colour and alpha (opacity x base alpha).
+fn shade_fragment(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, position: vec3<f32>, lights: LightList, indirect: IndirectLight, options: ShadeOptions) -> vec4<f32> {
+    let radiance = shade_radiance(surface, n, v, position, lights, indirect, options);
+    return vec4<f32>(display_color(radiance, options.tonemap, options.output), saturate(surface.alpha));
+}

@@ -1,0 +1,197 @@
+//! The per-fragment model of a metallic-roughness renderer: indirect light by the split sum,
+//! direct light from up to [`MAX_LIGHTS`] punctual lights, emission, tone mapping and the
+//! display transfer.
+//!
+//! Twin: `shaders/shade.wgsl`. The texture reads stay with the caller (a renderer binds its
+//! own maps): [`IndirectLight`] carries what it read from the prefiltered environment, the
+//! irradiance and the DFG LUT.
+
+use crate::brdf::{brdf_metallic_roughness, fresnel_schlick_roughness, MIN_SHADE_N_DOT_V};
+use crate::color::encode_color;
+use crate::ibl::{diffuse_ibl, multiscatter_ibl, specular_ibl};
+use crate::light::{light_incidence, Incidence, PunctualLight, MAX_LIGHTS};
+use crate::material::MaterialSurface;
+use crate::real::{Real, Roughness, Vector3};
+use crate::tonemap::tonemap;
+
+/// What a fragment read from the image-based light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IndirectLight<T: Real> {
+    /// Prefiltered radiance towards reflect(−v, n), at lod `roughness_to_lod(r, levels)`.
+    pub prefiltered: T::Vec3,
+    /// Irradiance E(n) (for instance [`sh9_irradiance`](crate::ibl::sh9_irradiance)).
+    pub irradiance: T::Vec3,
+    /// The DFG LUT's (scale, bias) at [`dfg_lut_uv`](crate::ibl::dfg_lut_uv)(n·v, r).
+    pub dfg: T::Vec2,
+}
+
+/// How a fragment is shaded and written.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ShadeOptions {
+    /// Transfer of the authored colours (material and light colours), a code of
+    /// [`TRANSFERS`](crate::color::TRANSFERS); the seed's gamma 2.2 is 0.
+    pub transfer: u32,
+    /// 1: Fdez-Agüera's multiple-scattering split sum for indirect light; 0: the seed's
+    /// single-scattering split sum.
+    pub multiscatter: u32,
+    /// The tone mapper, a code of [`TONEMAPPERS`](crate::tonemap::TONEMAPPERS).
+    pub tonemap: u32,
+    /// Transfer of the output, a code of [`TRANSFERS`](crate::color::TRANSFERS).
+    pub output: u32,
+}
+
+impl Default for ShadeOptions {
+    /// The seed renderer's: gamma 2.2 in and out, Uncharted 2, with multiple scattering on.
+    fn default() -> Self {
+        ShadeOptions {
+            transfer: 0,
+            multiscatter: 1,
+            tonemap: 0,
+            output: 0,
+        }
+    }
+}
+
+/// A shaded fragment: display colour and alpha, the RGBA a renderer writes and blends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fragment<T: Real> {
+    /// Display-encoded colour (linear for the output transfer `linear`).
+    pub color: T::Vec3,
+    /// Alpha: opacity × base alpha.
+    pub alpha: T,
+}
+
+/// f0 = mix(0.04, albedo, metallic), as two non-negative terms (as in
+/// [`brdf_metallic_roughness`]).
+#[inline]
+fn base_reflectance<T: Real>(surface: &MaterialSurface<T>) -> T::Vec3 {
+    let m = surface.metallic.saturate();
+    T::Vec3::splat(T::lit(0.04) * (T::ONE - m)) + surface.albedo.saturate() * m
+}
+
+/// Radiance reflected towards `v` from one light: the metallic-roughness BRDF (Lambert plus
+/// Cook-Torrance, diffuse weighted by (1 − F)(1 − metallic)) times E · n·l [Karis 2013].
+///
+/// n and v are unit vectors; light from below the surface (n·l ≤ 0) gives 0.
+#[inline]
+pub fn shade_light<T: Real>(
+    surface: &MaterialSurface<T>,
+    n: T::Vec3,
+    v: T::Vec3,
+    incidence: &Incidence<T>,
+) -> T::Vec3 {
+    let l = incidence.l;
+    let n_dot_l = n.dot(l);
+    // Written so that a NaN cosine also leaves.
+    if n_dot_l.is_nan() || n_dot_l <= T::ZERO {
+        return T::Vec3::splat(T::ZERO);
+    }
+    let h = (v + l).normalize_or(n);
+    let f = brdf_metallic_roughness::<T>(
+        surface.albedo,
+        surface.metallic,
+        Roughness(surface.roughness),
+        n.dot(v),
+        n_dot_l,
+        n.dot(h).saturate(),
+        v.dot(h).saturate(),
+    );
+    f * incidence.radiance * n_dot_l.min(T::ONE)
+}
+
+/// Direct light from `lights` (the first [`MAX_LIGHTS`] of them), summed in order: the
+/// slice's length is the WGSL `LightList`'s count, where its loop leaves.
+#[inline]
+pub fn shade_lights<T: Real>(
+    surface: &MaterialSurface<T>,
+    n: T::Vec3,
+    v: T::Vec3,
+    position: T::Vec3,
+    lights: &[PunctualLight<T>],
+    transfer: u32,
+) -> T::Vec3 {
+    let count = lights.len().min(MAX_LIGHTS);
+    let mut sum = T::Vec3::splat(T::ZERO);
+    for light in &lights[..count] {
+        sum = sum + shade_light(surface, n, v, &light_incidence(light, position, transfer));
+    }
+    sum
+}
+
+/// Indirect light by the split sum, times occlusion [Karis 2013]. Single scattering
+/// (`multiscatter` 0): specular_ibl + (1 − F_r)(1 − metallic) · diffuse_ibl, F_r the
+/// roughness-aware Fresnel at n·v. Multiple scattering (1): E = FssEss + FmsEms of
+/// [`multiscatter_ibl`] weights the prefiltered radiance, and (1 − E)(1 − metallic) the
+/// diffuse [Fdez-Agüera 2019], which conserves energy: a white dielectric or metal in a uniform
+/// environment reflects it exactly.
+#[inline]
+pub fn shade_indirect<T: Real>(
+    surface: &MaterialSurface<T>,
+    n: T::Vec3,
+    v: T::Vec3,
+    indirect: &IndirectLight<T>,
+    multiscatter: u32,
+) -> T::Vec3 {
+    let n_dot_v = n.dot(v).clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
+    let roughness = Roughness(surface.roughness);
+    let f0 = base_reflectance(surface);
+    let one = T::Vec3::splat(T::ONE);
+    let diffuse_weight = T::ONE - surface.metallic.saturate();
+    let diffuse = diffuse_ibl::<T>(surface.albedo, indirect.irradiance);
+    let light = if multiscatter == 1 {
+        let e = multiscatter_ibl::<T>(f0, indirect.dfg);
+        let prefiltered = indirect
+            .prefiltered
+            .map(|x| x.clamp_to(T::ZERO, T::lit(crate::ibl::RADIANCE_CAP)));
+        prefiltered * e + diffuse * (one - e).map(|x| x.max(T::ZERO)) * diffuse_weight
+    } else {
+        let f = fresnel_schlick_roughness::<T>(f0, n_dot_v, roughness);
+        specular_ibl::<T>(indirect.prefiltered, f0, n_dot_v, roughness, indirect.dfg)
+            + diffuse * (one - f) * diffuse_weight
+    };
+    light * surface.occlusion.saturate()
+}
+
+/// A linear colour for display: [`tonemap`] with `tonemap`, then [`encode_color`] with
+/// `transfer`.
+#[inline]
+pub fn display_color<T: Real>(rgb: T::Vec3, tonemapper: u32, transfer: u32) -> T::Vec3 {
+    encode_color::<T>(tonemap::<T>(rgb, tonemapper), transfer)
+}
+
+/// The linear radiance leaving a fragment towards `v`: [`shade_indirect`] +
+/// [`shade_lights`] + emission.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn shade_radiance<T: Real>(
+    surface: &MaterialSurface<T>,
+    n: T::Vec3,
+    v: T::Vec3,
+    position: T::Vec3,
+    lights: &[PunctualLight<T>],
+    indirect: &IndirectLight<T>,
+    options: &ShadeOptions,
+) -> T::Vec3 {
+    shade_indirect(surface, n, v, indirect, options.multiscatter)
+        + shade_lights(surface, n, v, position, lights, options.transfer)
+        + surface.emissive
+}
+
+/// A whole fragment: [`shade_radiance`] through [`display_color`], with the surface's alpha.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn shade_fragment<T: Real>(
+    surface: &MaterialSurface<T>,
+    n: T::Vec3,
+    v: T::Vec3,
+    position: T::Vec3,
+    lights: &[PunctualLight<T>],
+    indirect: &IndirectLight<T>,
+    options: &ShadeOptions,
+) -> Fragment<T> {
+    let radiance = shade_radiance(surface, n, v, position, lights, indirect, options);
+    Fragment {
+        color: display_color::<T>(radiance, options.tonemap, options.output),
+        alpha: surface.alpha.saturate(),
+    }
+}
