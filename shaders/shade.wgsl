@@ -39,15 +39,13 @@ fn shade_light(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, incidence: 
     return f * incidence.radiance * min(n_dot_l, 1.0);
 }
 
-// Direct light: the first `count` lights (at most REFSHADE_MAX_LIGHTS), in order.
-fn shade_lights(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, position: vec3<f32>, lights: LightList, transfer: u32) -> vec3<f32> {
-    let count = min(lights.count, REFSHADE_MAX_LIGHTS);
-    var sum = vec3<f32>(0.0);
-    for (var i = 0u; i < count; i++) {
-        sum += shade_light(surface, n, v, light_incidence(lights.lights[i], position, transfer));
-    }
-    return sum;
-}
+// Direct light is a loop in the caller, over its own LightList binding (WGSL cannot pass a
+// pointer to a uniform or storage array into a function, and a by-value copy of the list is
+// a local array that drivers lower badly):
+//     var direct = vec3<f32>(0.0);
+//     for (var i = 0u; i < min(lights.count, REFSHADE_MAX_LIGHTS); i++) {
+//         direct += shade_light(surface, n, v, light_incidence(lights.lights[i], position, transfer));
+//     }
 
 // Indirect light by the split sum [Karis 2013], times occlusion. Single scattering:
 // specular_ibl + (1 - F_r)(1 - metallic) diffuse_ibl. Multiple scattering
@@ -75,13 +73,13 @@ fn display_color(rgb: vec3<f32>, tonemapper: u32, transfer: u32) -> vec3<f32> {
     return encode_color(tonemap(rgb, tonemapper), transfer);
 }
 
-// Linear radiance towards v: indirect + direct + emission.
-fn shade_radiance(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, position: vec3<f32>, lights: LightList, indirect: IndirectLight, options: ShadeOptions) -> vec3<f32> {
-    return shade_indirect(surface, n, v, indirect, options.multiscatter) + shade_lights(surface, n, v, position, lights, options.transfer) + surface.emissive;
+// Linear radiance towards v: indirect + direct (the lights' sum) + emission.
+fn shade_radiance(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect: IndirectLight, direct: vec3<f32>, multiscatter: u32) -> vec3<f32> {
+    return shade_indirect(surface, n, v, indirect, multiscatter) + direct + surface.emissive;
 }
 
 // The fragment's display colour and alpha (opacity x base alpha).
-fn shade_fragment(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, position: vec3<f32>, lights: LightList, indirect: IndirectLight, options: ShadeOptions) -> vec4<f32> {
-    let radiance = shade_radiance(surface, n, v, position, lights, indirect, options);
+fn shade_fragment(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect: IndirectLight, direct: vec3<f32>, options: ShadeOptions) -> vec4<f32> {
+    let radiance = shade_radiance(surface, n, v, indirect, direct, options.multiscatter);
     return vec4<f32>(display_color(radiance, options.tonemap, options.output), saturate(surface.alpha));
 }

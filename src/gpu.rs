@@ -18,6 +18,8 @@ use crate::inputs::Batch;
 use crate::measure::Stats;
 use crate::wgsl;
 
+mod render;
+
 /// Rows per dispatch: 2¹⁸ rows are 4096 workgroups of 64, within every adapter's limits.
 pub const CHUNK_ROWS: usize = 1 << 18;
 
@@ -519,6 +521,15 @@ impl Gpu {
         function: &str,
         source: &str,
     ) -> Result<wgpu::ComputePipeline, GpuError> {
+        self.compute_pipeline_at(function, source, "refshade_main")
+    }
+
+    fn compute_pipeline_at(
+        &self,
+        function: &str,
+        source: &str,
+        entry_point: &str,
+    ) -> Result<wgpu::ComputePipeline, GpuError> {
         let module = self.module(function, source)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let pipeline = self
@@ -527,7 +538,7 @@ impl Gpu {
                 label: Some(function),
                 layout: None,
                 module: &module,
-                entry_point: Some("refshade_main"),
+                entry_point: Some(entry_point),
                 compilation_options: Default::default(),
                 cache: None,
             });

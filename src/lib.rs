@@ -16,6 +16,7 @@ pub mod material;
 pub mod measure;
 pub mod normal;
 pub mod real;
+pub mod render;
 pub mod shade;
 pub mod tonemap;
 pub mod wgsl;

@@ -100,7 +100,13 @@ pub fn shade_light<T: Real>(
 }
 
 /// Direct light from `lights` (the first [`MAX_LIGHTS`] of them), summed in order: the
-/// slice's length is the WGSL `LightList`'s count, where its loop leaves.
+/// one pass over a `LightList` that leaves the loop at its count.
+///
+/// Rust only: WGSL cannot pass a pointer to a uniform or storage array into a function, and
+/// a by-value `LightList` is a 6.4 KB local copy indexed in a loop, which drivers lower badly
+/// (lavapipe took 240 s to compile the renderer with it, 1.7 s without). A shader loops over
+/// its own binding instead, calling [`shade_light`] with [`light_incidence`] for each light
+/// below the count, as `shaders/render.wgsl` does.
 #[inline]
 pub fn shade_lights<T: Real>(
     surface: &MaterialSurface<T>,
@@ -159,37 +165,31 @@ pub fn display_color<T: Real>(rgb: T::Vec3, tonemapper: u32, transfer: u32) -> T
     encode_color::<T>(tonemap::<T>(rgb, tonemapper), transfer)
 }
 
-/// The linear radiance leaving a fragment towards `v`: [`shade_indirect`] +
-/// [`shade_lights`] + emission.
-#[allow(clippy::too_many_arguments)]
+/// The linear radiance leaving a fragment towards `v`: [`shade_indirect`] + `direct` (the
+/// lights' sum, [`shade_lights`]) + emission.
 #[inline]
 pub fn shade_radiance<T: Real>(
     surface: &MaterialSurface<T>,
     n: T::Vec3,
     v: T::Vec3,
-    position: T::Vec3,
-    lights: &[PunctualLight<T>],
     indirect: &IndirectLight<T>,
-    options: &ShadeOptions,
+    direct: T::Vec3,
+    multiscatter: u32,
 ) -> T::Vec3 {
-    shade_indirect(surface, n, v, indirect, options.multiscatter)
-        + shade_lights(surface, n, v, position, lights, options.transfer)
-        + surface.emissive
+    shade_indirect(surface, n, v, indirect, multiscatter) + direct + surface.emissive
 }
 
 /// A whole fragment: [`shade_radiance`] through [`display_color`], with the surface's alpha.
-#[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn shade_fragment<T: Real>(
     surface: &MaterialSurface<T>,
     n: T::Vec3,
     v: T::Vec3,
-    position: T::Vec3,
-    lights: &[PunctualLight<T>],
     indirect: &IndirectLight<T>,
+    direct: T::Vec3,
     options: &ShadeOptions,
 ) -> Fragment<T> {
-    let radiance = shade_radiance(surface, n, v, position, lights, indirect, options);
+    let radiance = shade_radiance(surface, n, v, indirect, direct, options.multiscatter);
     Fragment {
         color: display_color::<T>(radiance, options.tonemap, options.output),
         alpha: surface.alpha.saturate(),

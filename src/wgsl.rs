@@ -112,15 +112,15 @@ pub const COMPOSITE: &[&str] = &[
     "neutral_material_texels",
     "resolve_material",
     "shade_light",
-    "shade_lights",
     "shade_indirect",
     "shade_radiance",
     "shade_fragment",
 ];
 
-/// Public Rust functions of a module with no WGSL twin because the host does that part: the
-/// draw order of transparent objects is sorted on the CPU.
-pub const HOST_ONLY: &[&str] = &["draw_order"];
+/// Public Rust functions with no WGSL function: the draw order of transparent objects, which
+/// the host sorts, and the light loop, which a shader writes over its own binding (WGSL cannot
+/// pass a pointer to a uniform or storage array into a function; see `shade_lights`).
+pub const HOST_ONLY: &[&str] = &["draw_order", "shade_lights"];
 
 /// The source of `modules` and of all they depend on, each once, in dependency order,
 /// ready to prepend to a shader that calls them.
@@ -146,4 +146,17 @@ pub fn compose(modules: &[Module]) -> String {
 /// Every module, composed: the whole WGSL library.
 pub fn all() -> String {
     compose(&Module::ALL)
+}
+
+/// `shaders/render.wgsl`, the GPU twin of [`crate::render`]: not a library module (it declares
+/// bindings and its entry point `refshade_render`), so it is not in [`Module::ALL`].
+pub const RENDER_KERNEL: &str = include_str!("../shaders/render.wgsl");
+
+/// The renderer's whole shader: the shade and blend modules with their dependencies, then
+/// [`RENDER_KERNEL`].
+pub fn render_kernel() -> String {
+    let mut source = compose(&[Module::Shade, Module::Blend]);
+    source.push_str("// ---- refshade render.wgsl ----\n");
+    source.push_str(RENDER_KERNEL);
+    source
 }

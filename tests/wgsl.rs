@@ -165,3 +165,12 @@ fn readme_wgsl_example_compiles_against_the_library() {
         validate("README example", &format!("{}\n{block}", wgsl::all()));
     }
 }
+
+#[test]
+fn the_render_kernel_validates_over_the_library() {
+    let module = validate("render.wgsl", &wgsl::render_kernel());
+    assert!(module
+        .entry_points
+        .iter()
+        .any(|e| e.name == "refshade_render"));
+}

@@ -120,7 +120,7 @@ pub struct PrefilterArgs {
     json: bool,
 }
 
-fn source(spec: &str) -> Result<refshade::env::Source, Usage> {
+pub fn source(spec: &str) -> Result<refshade::env::Source, Usage> {
     match refshade::env::Source::parse(spec) {
         Some(parsed) => parsed.map_err(|e| Usage(e.to_string())),
         None => refshade::env::load(Path::new(spec))

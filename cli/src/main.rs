@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod bake;
 mod check;
+mod render;
 
 use clap::{Parser, Subcommand};
 use refshade::catalogue::{self, Entry, InputError, Precision};
@@ -46,6 +47,12 @@ enum Command {
     /// nine SH coefficients; write one OpenEXR cube per level (the six faces +X, -X, +Y, -Y,
     /// +Z, -Z stacked top to bottom) and sh9.json to --out.
     Prefilter(bake::PrefilterArgs),
+    /// Render a built-in scene to PNG on the CPU, or with --gpu through wgpu and the
+    /// library's WGSL; --compare renders both and measures the difference.
+    ///
+    /// Exit status 0, or 1 when --compare finds PSNR < 45 dB or an 8-bit difference above 3,
+    /// 2 for bad options or files, 3 when a GPU is asked for and no adapter exists.
+    Render(render::RenderArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
         /// Print the catalogue as README.md's Markdown table instead.
@@ -97,6 +104,7 @@ fn main() -> ExitCode {
         Command::Check(args) => return check::run(&args),
         Command::Lut(args) => bake::lut(&args),
         Command::Prefilter(args) => bake::prefilter(&args),
+        Command::Render(args) => return render::run(&args),
         Command::List { markdown } => {
             print!(
                 "{}",

@@ -1,0 +1,233 @@
+//! `refshade render`: a built-in scene shaded on the CPU and, with `--gpu` or `--compare`,
+//! through wgpu with the library's own WGSL.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use clap::Args;
+use refshade::color::TRANSFERS;
+use refshade::gpu::{self, Gpu};
+use refshade::render::{self, EnvironmentSettings, Image, SCENES};
+use refshade::tonemap::TONEMAPPERS;
+use serde_json::json;
+
+use crate::Usage;
+
+/// The bounds `--compare` holds the GPU image to: PSNR in dB and the largest 8-bit step.
+pub const PSNR_BOUND_DB: f64 = 45.0;
+/// See [`PSNR_BOUND_DB`].
+pub const MAX_DIFF_BOUND: u8 = 3;
+/// The gain of the `--compare` difference image: one 8-bit step shows as 32.
+const DIFF_GAIN: f64 = 32.0;
+
+#[derive(Args)]
+pub struct RenderArgs {
+    /// The scene: grid (metallic rows, roughness columns, a transparent sphere, coloured
+    /// lights), textured (every map) or furnace (white spheres, uniform light, no tone mapping).
+    #[arg(long, default_value = "grid")]
+    scene: String,
+    /// The environment: builtin, uniform:R,G,B, or an equirectangular .hdr / .exr file
+    /// (default: the scene's own, builtin or uniform:0.5,0.5,0.5 for furnace).
+    #[arg(long)]
+    env: Option<String>,
+    /// Image width and height in pixels.
+    #[arg(long, default_value_t = 512)]
+    size: usize,
+    /// Tone mapper: uncharted2, aces-narkowicz, aces-hill, reinhard, khr-pbr-neutral, none
+    /// (default: the scene's, none for furnace).
+    #[arg(long)]
+    tonemap: Option<String>,
+    /// Transfer of the authored colours: gamma (the seed's 2.2), srgb or linear.
+    #[arg(long, default_value = "gamma")]
+    transfer: String,
+    /// Transfer of the output: gamma, srgb or linear.
+    #[arg(long, default_value = "gamma")]
+    output: String,
+    /// Indirect light with single scattering only (the seed renderer's split sum).
+    #[arg(long)]
+    single_scatter: bool,
+    /// The PNG to write (the GPU image with --gpu, the CPU image otherwise).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Render through wgpu instead of on the CPU.
+    #[arg(long)]
+    gpu: bool,
+    /// Render on both, write the difference (|CPU − GPU| × 32 per 8-bit channel) to this
+    /// PNG, and exit 1 unless PSNR ≥ 45 dB and no channel differs by more than 3.
+    #[arg(long)]
+    compare: Option<PathBuf>,
+    /// Use only this backend: vulkan, gl, metal or dx12.
+    #[arg(long)]
+    backend: Option<String>,
+    /// Print one JSON object: scene, size, timings, adapter, psnr_db, max_abs_8bit, mean.
+    #[arg(long)]
+    json: bool,
+}
+
+fn choice(names: &[&str], word: &str, what: &str) -> Result<u32, Usage> {
+    names
+        .iter()
+        .position(|n| *n == word)
+        .map(|i| i as u32)
+        .ok_or_else(|| {
+            Usage(format!(
+                "unknown {what} '{word}'; expected one of {}",
+                names.join(", ")
+            ))
+        })
+}
+
+fn write_png(image: &Image, path: &Path) -> Result<(), Usage> {
+    if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+        return Err(Usage(format!("{}: the output must be a .png", path.display())));
+    }
+    image::save_buffer(
+        path,
+        &image.to_rgb8(),
+        image.width as u32,
+        image.height as u32,
+        image::ExtendedColorType::Rgb8,
+    )
+    .map_err(|e| Usage(format!("{}: {e}", path.display())))
+}
+
+pub fn run(args: &RenderArgs) -> ExitCode {
+    match render_command(args) {
+        Ok(code) => code,
+        Err(Usage(message)) => {
+            eprintln!("refshade: {message}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
+    let mut scene = render::builtin_scene(&args.scene).ok_or_else(|| {
+        Usage(format!(
+            "unknown scene '{}'; expected one of {}",
+            args.scene,
+            SCENES.join(", ")
+        ))
+    })?;
+    if !(1..=render::MAX_SIZE).contains(&args.size) {
+        return Err(Usage(format!(
+            "--size must be in [1, {}], got {}",
+            render::MAX_SIZE,
+            args.size
+        )));
+    }
+    if let Some(t) = &args.tonemap {
+        scene.options.tonemap = choice(TONEMAPPERS, t, "tone mapper")?;
+    }
+    scene.options.transfer = choice(TRANSFERS, &args.transfer, "transfer")?;
+    scene.options.output = choice(TRANSFERS, &args.output, "output transfer")?;
+    if args.single_scatter {
+        scene.options.multiscatter = 0;
+    }
+    if let Some(spec) = &args.env {
+        scene.env = crate::bake::source(spec)?;
+    }
+    let backends = match args.backend.as_deref() {
+        None => None,
+        Some(b) => Some(gpu::parse_backend(b).ok_or_else(|| {
+            Usage(format!(
+                "unknown backend '{b}'; expected one of vulkan, gl, metal, dx12"
+            ))
+        })?),
+    };
+    let start = Instant::now();
+    let env = render::prepare_environment(&scene.env, &EnvironmentSettings::default())
+        .map_err(|e| Usage(e.to_string()))?;
+    let prepare_ms = start.elapsed().as_secs_f64() * 1e3;
+    let (width, height) = (args.size, args.size);
+
+    let want_cpu = !args.gpu || args.compare.is_some();
+    let want_gpu = args.gpu || args.compare.is_some();
+    let mut cpu = None;
+    if want_cpu {
+        let start = Instant::now();
+        let image = render::render_cpu::<f32>(&scene, &env, width, height)
+            .map_err(|e| Usage(e.to_string()))?;
+        cpu = Some((image, start.elapsed().as_secs_f64() * 1e3));
+    }
+    let mut gpu_result = None;
+    let mut adapter = serde_json::Value::Null;
+    if want_gpu {
+        let device = match Gpu::new(backends) {
+            Ok(d) => d,
+            Err(e) => {
+                eprintln!("refshade: {e}");
+                return Ok(ExitCode::from(3));
+            }
+        };
+        let a = device.adapter();
+        adapter = json!({"name": a.name, "backend": a.backend, "driver": a.driver});
+        let (image, seconds) = device
+            .render(&scene, &env, width, height)
+            .map_err(|e| Usage(e.to_string()))?;
+        gpu_result = Some((image, seconds * 1e3));
+    }
+    let shown = gpu_result
+        .as_ref()
+        .filter(|_| args.gpu)
+        .or(cpu.as_ref())
+        .map(|(image, _)| image)
+        .expect("one of the renders ran");
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
+    write_png(shown, &out)?;
+    let mut comparison = None;
+    if let (Some(diff_path), Some((c, _)), Some((g, _))) = (&args.compare, &cpu, &gpu_result) {
+        let cmp = render::compare(c, g);
+        write_png(&render::difference_image(c, g, DIFF_GAIN), diff_path)?;
+        comparison = Some(cmp);
+    }
+    let pass = comparison.is_none_or(|c| c.psnr_db >= PSNR_BOUND_DB && c.max_abs_8bit <= MAX_DIFF_BOUND);
+    let mean = shown.mean();
+    if args.json {
+        println!(
+            "{}",
+            json!({
+                "scene": scene.name,
+                "size": args.size,
+                "prepare_ms": prepare_ms,
+                "cpu_ms": cpu.as_ref().map(|(_, ms)| *ms),
+                "gpu_ms": gpu_result.as_ref().map(|(_, ms)| *ms),
+                "adapter": adapter,
+                "psnr_db": comparison.map(|c| c.psnr_db),
+                "max_abs_8bit": comparison.map(|c| c.max_abs_8bit),
+                "differing_channels": comparison.map(|c| c.differing),
+                "pass": pass,
+                "mean": mean,
+                "out": out.display().to_string(),
+            })
+        );
+    } else {
+        println!("{}: {} x {} -> {}", scene.name, width, height, out.display());
+        println!("  environment prepared in {prepare_ms:.0} ms");
+        if let Some((_, ms)) = &cpu {
+            println!("  CPU (f32, all cores): {ms:.1} ms");
+        }
+        if let Some((_, ms)) = &gpu_result {
+            println!("  GPU ({}): {ms:.1} ms", adapter["name"].as_str().unwrap_or("?"));
+        }
+        if let Some(c) = comparison {
+            println!(
+                "  CPU vs GPU: PSNR {:.2} dB, max 8-bit difference {}, {} channels differ ({})",
+                c.psnr_db,
+                c.max_abs_8bit,
+                c.differing,
+                if pass { "pass" } else { "FAIL" }
+            );
+        }
+        println!("  mean RGB {:.4} {:.4} {:.4}", mean[0], mean[1], mean[2]);
+    }
+    Ok(if pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

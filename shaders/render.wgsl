@@ -1,0 +1,269 @@
+// refshade render.wgsl: the analytic-scene renderer of `refshade render --gpu`. Twin of
+// src/render.rs. Not a library module (it declares bindings and an entry point): it is
+// composed after shade.wgsl and blend.wgsl and calls them as any renderer would. Every
+// texture read is bilinear written out as a + (b - a) t, as on the CPU.
+
+struct Frame {
+    eye: vec3<f32>,
+    width: u32,
+    forward: vec3<f32>,
+    height: u32,
+    right: vec3<f32>,          // scaled by tan(fov / 2) aspect
+    object_count: u32,
+    up: vec3<f32>,             // scaled by tan(fov / 2)
+    level_count: u32,
+    options: ShadeOptions,
+    lut_size: u32,
+    green: u32,
+    _pad0: u32,
+    _pad1: u32,
+    sh: array<vec4<f32>, 9>,   // SH9 radiance coefficients, xyz
+}
+
+// A sphere; maps0 = (base colour, metallic-roughness, normal, emissive), maps1 = (occlusion,
+// opacity, -, -): texture indices, -1 for a missing map.
+struct Object {
+    center: vec3<f32>,
+    radius: f32,
+    factors: MaterialFactors,
+    maps0: vec4<i32>,
+    maps1: vec4<i32>,
+    uv_scale: vec2<f32>,
+    transparent: u32,
+    _pad: u32,
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(0) @binding(1) var<uniform> lights: LightList;
+@group(0) @binding(2) var<storage, read> objects: array<Object>;
+@group(0) @binding(3) var<storage, read> texels: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> texture_info: array<vec4<u32>>;   // offset, width, height
+@group(0) @binding(5) var<storage, read> env_texels: array<vec4<f32>>;
+@group(0) @binding(6) var<storage, read> env_info: array<vec4<u32>>;       // offset, width, height
+@group(0) @binding(7) var<storage, read> lut: array<vec2<f32>>;
+@group(0) @binding(8) var<storage, read_write> pixels: array<vec4<f32>>;
+
+const REFSHADE_TWO_PI: f32 = 6.283185307179586;
+
+fn refshade_lerp4(a: vec4<f32>, b: vec4<f32>, t: f32) -> vec4<f32> {
+    return a + (b - a) * t;
+}
+
+// Bilinear read of a row-major grid at texel coordinates (fx, fy), x wrapped, y wrapped or
+// clamped; the grid starts at `offset` of `texels` (textures) or `env_texels` (environment).
+fn refshade_texture_tap(offset: u32, width: i32, height: i32, x: i32, y: i32) -> vec4<f32> {
+    let xi = ((x % width) + width) % width;
+    let yi = ((y % height) + height) % height;
+    return texels[offset + u32(yi * width + xi)];
+}
+
+fn refshade_env_tap(offset: u32, width: i32, height: i32, x: i32, y: i32) -> vec4<f32> {
+    let xi = ((x % width) + width) % width;
+    let yi = clamp(y, 0, height - 1);
+    return env_texels[offset + u32(yi * width + xi)];
+}
+
+// A texture read with repeat.
+fn refshade_sample_texture(index: i32, uv: vec2<f32>) -> vec4<f32> {
+    let info = texture_info[index];
+    let w = i32(info.y);
+    let h = i32(info.z);
+    let fx = uv.x * f32(info.y) - 0.5;
+    let fy = uv.y * f32(info.z) - 0.5;
+    let x0 = floor(fx);
+    let y0 = floor(fy);
+    let tx = fx - x0;
+    let ty = fy - y0;
+    let xi = i32(x0);
+    let yi = i32(y0);
+    let top = refshade_lerp4(refshade_texture_tap(info.x, w, h, xi, yi), refshade_texture_tap(info.x, w, h, xi + 1, yi), tx);
+    let bottom = refshade_lerp4(refshade_texture_tap(info.x, w, h, xi, yi + 1), refshade_texture_tap(info.x, w, h, xi + 1, yi + 1), tx);
+    return refshade_lerp4(top, bottom, ty);
+}
+
+// Equirectangular coordinates of a unit direction: u = 0.5 + atan2(x, -z) / 2pi, v = acos(y) / pi.
+fn refshade_equirect_uv(d: vec3<f32>) -> vec2<f32> {
+    return vec2<f32>(0.5 + atan2(d.x, -d.z) / REFSHADE_TWO_PI, acos(clamp(d.y, -1.0, 1.0)) / REFSHADE_PI);
+}
+
+fn refshade_sample_level(level: u32, d: vec3<f32>) -> vec4<f32> {
+    let info = env_info[level];
+    let w = i32(info.y);
+    let h = i32(info.z);
+    let uv = refshade_equirect_uv(d);
+    let fx = uv.x * f32(info.y) - 0.5;
+    let fy = clamp(uv.y * f32(info.z) - 0.5, 0.0, f32(info.z - 1u));
+    let x0 = floor(fx);
+    let y0 = floor(fy);
+    let tx = fx - x0;
+    let ty = fy - y0;
+    let xi = i32(x0);
+    let yi = i32(y0);
+    let top = refshade_lerp4(refshade_env_tap(info.x, w, h, xi, yi), refshade_env_tap(info.x, w, h, xi + 1, yi), tx);
+    let bottom = refshade_lerp4(refshade_env_tap(info.x, w, h, xi, yi + 1), refshade_env_tap(info.x, w, h, xi + 1, yi + 1), tx);
+    return refshade_lerp4(top, bottom, ty);
+}
+
+// The environment at a fractional level, linear between two levels.
+fn refshade_sample_environment(d: vec3<f32>, lod: f32) -> vec3<f32> {
+    let top = frame.level_count - 1u;
+    let l = clamp(lod, 0.0, f32(top));
+    let lo = floor(l);
+    let lo_index = min(u32(lo), top);
+    let hi_index = min(lo_index + 1u, top);
+    return refshade_lerp4(refshade_sample_level(lo_index, d), refshade_sample_level(hi_index, d), l - lo).xyz;
+}
+
+// The DFG LUT, bilinear with clamp to edge.
+fn refshade_sample_lut(uv: vec2<f32>) -> vec2<f32> {
+    let n = frame.lut_size;
+    let edge = f32(n - 1u);
+    let fx = clamp(uv.x * f32(n) - 0.5, 0.0, edge);
+    let fy = clamp(uv.y * f32(n) - 0.5, 0.0, edge);
+    let x0 = floor(fx);
+    let y0 = floor(fy);
+    let tx = fx - x0;
+    let ty = fy - y0;
+    let xi = u32(x0);
+    let yi = u32(y0);
+    let x1 = min(xi + 1u, n - 1u);
+    let y1 = min(yi + 1u, n - 1u);
+    let a = lut[min(yi, n - 1u) * n + min(xi, n - 1u)];
+    let b = lut[min(yi, n - 1u) * n + x1];
+    let c = lut[y1 * n + min(xi, n - 1u)];
+    let e = lut[y1 * n + x1];
+    let top = a + (b - a) * tx;
+    let bottom = c + (e - c) * tx;
+    return top + (bottom - top) * ty;
+}
+
+// The unit ray direction through the continuous pixel position (px, py).
+fn refshade_ray_direction(px: f32, py: f32) -> vec3<f32> {
+    let sx = 2.0 * px / f32(frame.width) - 1.0;
+    let sy = 1.0 - 2.0 * py / f32(frame.height);
+    return refshade_normalize_or(frame.forward + frame.right * sx + frame.up * sy, frame.forward);
+}
+
+// The nearest front-facing hit t > 1e-4 of a ray with a sphere, or -1.
+fn refshade_intersect(o: vec3<f32>, d: vec3<f32>, center: vec3<f32>, radius: f32) -> f32 {
+    let oc = o - center;
+    let b = dot(oc, d);
+    let c = dot(oc, oc) - radius * radius;
+    let disc = b * b - c;
+    if !(disc >= 0.0) {
+        return -1.0;
+    }
+    let t = -b - sqrt(disc);
+    return select(-1.0, t, t > 1e-4);
+}
+
+// Where a neighbouring pixel's ray meets the tangent plane at p, as an offset from p
+// [Igehy 1999]; zero at the silhouette.
+fn refshade_tangent_plane_offset(o: vec3<f32>, d: vec3<f32>, p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let den = dot(d, n);
+    if !(abs(den) >= 1e-6) {
+        return vec3<f32>(0.0);
+    }
+    let t = dot(p - o, n) / den;
+    return o + d * t - p;
+}
+
+// The change of the sphere's (u, v) for a change dq of its unit normal q.
+fn refshade_uv_differential(q: vec3<f32>, dq: vec3<f32>) -> vec2<f32> {
+    let s2 = max(q.x * q.x + q.z * q.z, 1e-8);
+    return vec2<f32>((q.x * dq.z - q.z * dq.x) / (REFSHADE_TWO_PI * s2), -dq.y / (REFSHADE_PI * sqrt(s2)));
+}
+
+// A map slot: its texture at uv, or the neutral texel when it is missing.
+fn refshade_map(index: i32, uv: vec2<f32>, neutral: vec4<f32>) -> vec4<f32> {
+    if index < 0 {
+        return neutral;
+    }
+    return refshade_sample_texture(index, uv);
+}
+
+fn refshade_shade_hit(s: Object, x: f32, y: f32, d: vec3<f32>, t: f32) -> vec4<f32> {
+    let o = frame.eye;
+    let position = o + d * t;
+    let n0 = refshade_normalize_or(position - s.center, -d);
+    let uv0 = refshade_equirect_uv(n0);
+    let uv = vec2<f32>(uv0.x * s.uv_scale.x, uv0.y * s.uv_scale.y);
+    let dp_dx = refshade_tangent_plane_offset(o, refshade_ray_direction(x + 0.5 + 1.0, y + 0.5), position, n0);
+    let dp_dy = refshade_tangent_plane_offset(o, refshade_ray_direction(x + 0.5, y + 0.5 + 1.0), position, n0);
+    let gx = refshade_uv_differential(n0, dp_dx / s.radius);
+    let gy = refshade_uv_differential(n0, dp_dy / s.radius);
+    let duv_dx = vec2<f32>(gx.x * s.uv_scale.x, gx.y * s.uv_scale.y);
+    let duv_dy = vec2<f32>(gy.x * s.uv_scale.x, gy.y * s.uv_scale.y);
+    let white = vec4<f32>(1.0);
+    let base = refshade_map(s.maps0.x, uv, white);
+    let mr = metallic_roughness_from_packed(refshade_map(s.maps0.y, uv, white).xyz);
+    let normal = refshade_map(s.maps0.z, uv, vec4<f32>(0.5, 0.5, 1.0, 1.0));
+    let emissive = refshade_map(s.maps0.w, uv, white);
+    let texels = MaterialTexels(base.xyz, base.w, mr.x, mr.y, emissive.xyz, refshade_map(s.maps1.x, uv, white).x, refshade_map(s.maps1.y, uv, white).x);
+    let options = frame.options;
+    let surface = resolve_material(s.factors, texels, options.transfer);
+    let n = perturb_normal(n0, dp_dx, dp_dy, duv_dx, duv_dy, normal.xyz, frame.green);
+    let v = -d;
+    let r = clamp(surface.roughness, REFSHADE_MIN_SHADE_ROUGHNESS, 1.0);
+    let lod = roughness_to_lod(r, frame.level_count);
+    let reflected = n * (2.0 * dot(n, v)) - v;
+    let n_dot_v = clamp(dot(n, v), REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
+    let c = frame.sh;
+    let indirect = IndirectLight(
+        refshade_sample_environment(refshade_normalize_or(reflected, n), lod),
+        sh9_irradiance(n, c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, c[4].xyz, c[5].xyz, c[6].xyz, c[7].xyz, c[8].xyz),
+        refshade_sample_lut(dfg_lut_uv(n_dot_v, r)),
+    );
+    // The one pass over the lights, leaving at the count (shade.rs's shade_lights).
+    var direct = vec3<f32>(0.0);
+    let count = min(lights.count, REFSHADE_MAX_LIGHTS);
+    for (var i = 0u; i < count; i++) {
+        direct += shade_light(surface, n, v, light_incidence(lights.lights[i], position, options.transfer));
+    }
+    return shade_fragment(surface, n, v, indirect, direct, options);
+}
+
+// One pixel: the sky, the nearest opaque hit over it, then the transparent hits in front of
+// it in draw order (the host sorts `objects`), each blended over.
+@compute @workgroup_size(8, 8)
+fn refshade_render(@builtin(global_invocation_id) id: vec3<u32>) {
+    if id.x >= frame.width || id.y >= frame.height {
+        return;
+    }
+    let x = f32(id.x);
+    let y = f32(id.y);
+    let d = refshade_ray_direction(x + 0.5, y + 0.5);
+    let o = frame.eye;
+    let options = frame.options;
+    var color = display_color(refshade_sample_environment(d, 0.0), options.tonemap, options.output);
+    var alpha = 1.0;
+    var depth = 1e30;
+    var nearest = -1;
+    for (var i = 0u; i < frame.object_count; i++) {
+        let s = objects[i];
+        if s.transparent != 0u {
+            continue;
+        }
+        let t = refshade_intersect(o, d, s.center, s.radius);
+        if t > 0.0 && t < depth {
+            depth = t;
+            nearest = i32(i);
+        }
+    }
+    if nearest >= 0 {
+        color = refshade_shade_hit(objects[nearest], x, y, d, depth).xyz;
+    }
+    for (var i = 0u; i < frame.object_count; i++) {
+        let s = objects[i];
+        if s.transparent == 0u {
+            continue;
+        }
+        let t = refshade_intersect(o, d, s.center, s.radius);
+        if t > 0.0 && t < depth {
+            let c = refshade_shade_hit(s, x, y, d, t);
+            color = blend_over(c.xyz, c.w, color);
+            alpha = blend_over_alpha(c.w, alpha);
+        }
+    }
+    pixels[id.y * frame.width + id.x] = vec4<f32>(color, alpha);
+}
