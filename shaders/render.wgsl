@@ -81,9 +81,45 @@ fn refshade_sample_texture(index: i32, uv: vec2<f32>) -> vec4<f32> {
     return refshade_lerp4(top, bottom, ty);
 }
 
+// atan(a) for a in [0, 1], |error| <= 2e-8 [Abramowitz and Stegun 1964, 4.4.49], written
+// out so that every GPU computes what the CPU does (built-in acos may be off by 5e-5).
+fn refshade_atan_unit(a: f32) -> f32 {
+    let s = a * a;
+    var p = 0.0028662257;
+    p = p * s - 0.0161657367;
+    p = p * s + 0.0429096138;
+    p = p * s - 0.0752896400;
+    p = p * s + 0.1065626393;
+    p = p * s - 0.1420889944;
+    p = p * s + 0.1999355085;
+    p = p * s - 0.3333314528;
+    return a + a * (s * p);
+}
+
+// atan2(y, x) by octant from refshade_atan_unit; 0 for (0, 0).
+fn refshade_atan2(y: f32, x: f32) -> f32 {
+    let ax = abs(x);
+    let ay = abs(y);
+    let hi = max(ax, ay);
+    let a = select(0.0, min(ax, ay) / hi, hi > 0.0);
+    var r = refshade_atan_unit(a);
+    if ay > ax {
+        r = REFSHADE_PI / 2.0 - r;
+    }
+    if x < 0.0 {
+        r = REFSHADE_PI - r;
+    }
+    return select(r, -r, y < 0.0);
+}
+
+fn refshade_acos(x: f32) -> f32 {
+    let c = clamp(x, -1.0, 1.0);
+    return refshade_atan2(sqrt((1.0 - c) * (1.0 + c)), c);
+}
+
 // Equirectangular coordinates of a unit direction: u = 0.5 + atan2(x, -z) / 2pi, v = acos(y) / pi.
 fn refshade_equirect_uv(d: vec3<f32>) -> vec2<f32> {
-    return vec2<f32>(0.5 + atan2(d.x, -d.z) / REFSHADE_TWO_PI, acos(clamp(d.y, -1.0, 1.0)) / REFSHADE_PI);
+    return vec2<f32>(0.5 + refshade_atan2(d.x, -d.z) / REFSHADE_TWO_PI, refshade_acos(d.y) / REFSHADE_PI);
 }
 
 fn refshade_sample_level(level: u32, d: vec3<f32>) -> vec4<f32> {

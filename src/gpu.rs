@@ -440,6 +440,9 @@ pub struct Gpu {
     device: wgpu::Device,
     queue: wgpu::Queue,
     report: AdapterReport,
+    /// The renderer's pipeline and its source, built on first use (lavapipe takes seconds to
+    /// compile it).
+    render_pipeline: std::sync::Mutex<Option<(String, wgpu::ComputePipeline)>>,
 }
 
 impl Gpu {
@@ -477,6 +480,7 @@ impl Gpu {
             device,
             queue,
             report,
+            render_pipeline: std::sync::Mutex::new(None),
         })
     }
 

@@ -59,10 +59,6 @@ pub trait Real:
     fn sin(self) -> Self;
     /// Cosine of an angle in radians.
     fn cos(self) -> Self;
-    /// The arc cosine in `[0, π]`; NaN outside `[−1, 1]`.
-    fn acos(self) -> Self;
-    /// The angle of the point (x, y) = (`other`, `self`) in `[−π, π]` (WGSL's `atan2(y, x)`).
-    fn atan2(self, other: Self) -> Self;
     /// The largest integer not above `self`.
     fn floor(self) -> Self;
     /// The smaller of two values; a NaN operand yields the other one (IEEE minNum).
@@ -213,14 +209,6 @@ macro_rules! impl_real {
             #[inline]
             fn cos(self) -> Self {
                 $t::cos(self)
-            }
-            #[inline]
-            fn acos(self) -> Self {
-                $t::acos(self)
-            }
-            #[inline]
-            fn atan2(self, other: Self) -> Self {
-                $t::atan2(self, other)
             }
             #[inline]
             fn floor(self) -> Self {

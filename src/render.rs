@@ -537,13 +537,68 @@ fn sample_texture<T: Real>(t: &Texture, uv: T::Vec2) -> [T; 4] {
     bilinear(&t.texels, t.width, t.height, fx, fy, true)
 }
 
+/// atan(a) for a ∈ [0, 1], |error| ≤ 2e-8 [Abramowitz and Stegun 1964, 4.4.49]. Written out
+/// with + and × so that the CPU and every GPU compute the same thing: GPU atan2 and acos may
+/// be far less accurate (lavapipe's acos is off by 5e-5, which moved texture reads by 1/150
+/// of a texel and showed at the edges of the normal map).
+#[inline]
+fn atan_unit<T: Real>(a: T) -> T {
+    const C: [f64; 8] = [
+        0.0028662257,
+        -0.0161657367,
+        0.0429096138,
+        -0.0752896400,
+        0.1065626393,
+        -0.1420889944,
+        0.1999355085,
+        -0.3333314528,
+    ];
+    let s = a * a;
+    let mut p = T::lit(C[0]);
+    for c in &C[1..] {
+        p = p * s + T::lit(*c);
+    }
+    a + a * (s * p)
+}
+
+/// atan2(y, x) in [−π, π] from [`atan_unit`] by octant; 0 for (0, 0).
+#[inline]
+fn atan2_poly<T: Real>(y: T, x: T) -> T {
+    let (ax, ay) = (x.max(-x), y.max(-y));
+    let hi = ax.max(ay);
+    let a = if hi > T::ZERO {
+        ax.min(ay) / hi
+    } else {
+        T::ZERO
+    };
+    let mut r = atan_unit(a);
+    if ay > ax {
+        r = T::lit(PI / 2.0) - r;
+    }
+    if x < T::ZERO {
+        r = T::PI - r;
+    }
+    if y < T::ZERO {
+        -r
+    } else {
+        r
+    }
+}
+
+/// acos(x) = atan2(√((1 − x)(1 + x)), x), x clamped to [−1, 1].
+#[inline]
+fn acos_poly<T: Real>(x: T) -> T {
+    let x = x.clamp_to(-T::ONE, T::ONE);
+    atan2_poly(((T::ONE - x) * (T::ONE + x)).sqrt(), x)
+}
+
 /// Equirectangular coordinates of a unit direction (as [`Equirect::coordinates`]).
 #[inline]
 fn equirect_uv<T: Real>(d: T::Vec3) -> T::Vec2 {
     let two_pi = T::lit(2.0 * PI);
     T::Vec2::new(
-        T::lit(0.5) + d.x().atan2(-d.z()) / two_pi,
-        d.y().clamp_to(-T::ONE, T::ONE).acos() / T::PI,
+        T::lit(0.5) + atan2_poly(d.x(), -d.z()) / two_pi,
+        acos_poly(d.y()) / T::PI,
     )
 }
 
@@ -914,11 +969,7 @@ fn grid_scene() -> Scene {
             spheres.push(sphere(center, 0.42, factors([0.95, 0.55, 0.3], m, r)));
         }
     }
-    let mut glass = sphere(
-        [1.1, -0.9, 2.6],
-        0.85,
-        factors([0.55, 0.8, 1.0], 0.0, 0.15),
-    );
+    let mut glass = sphere([1.1, -0.9, 2.6], 0.85, factors([0.55, 0.8, 1.0], 0.0, 0.15));
     glass.factors.base_alpha = 0.35;
     glass.transparent = true;
     spheres.push(glass);
@@ -969,7 +1020,13 @@ fn fract(x: f64) -> f64 {
 fn textured_maps() -> Vec<Texture> {
     const W: usize = 256;
     const H: usize = 128;
-    let tile = |u: f64, v: f64| (fract(u * 8.0), fract(v * 4.0), (u * 8.0) as i64 + (v * 4.0) as i64);
+    let tile = |u: f64, v: f64| {
+        (
+            fract(u * 8.0),
+            fract(v * 4.0),
+            (u * 8.0) as i64 + (v * 4.0) as i64,
+        )
+    };
     // Height of a rounded tile: 1 inside, falling to 0 in a groove of width 0.08 at its edge.
     let height = |u: f64, v: f64| {
         let (a, b, _) = tile(u, v);

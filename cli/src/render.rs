@@ -79,8 +79,14 @@ fn choice(names: &[&str], word: &str, what: &str) -> Result<u32, Usage> {
 }
 
 fn write_png(image: &Image, path: &Path) -> Result<(), Usage> {
-    if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
-        return Err(Usage(format!("{}: the output must be a .png", path.display())));
+    if !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+    {
+        return Err(Usage(format!(
+            "{}: the output must be a .png",
+            path.display()
+        )));
     }
     image::save_buffer(
         path,
@@ -185,7 +191,8 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
         write_png(&render::difference_image(c, g, DIFF_GAIN), diff_path)?;
         comparison = Some(cmp);
     }
-    let pass = comparison.is_none_or(|c| c.psnr_db >= PSNR_BOUND_DB && c.max_abs_8bit <= MAX_DIFF_BOUND);
+    let pass =
+        comparison.is_none_or(|c| c.psnr_db >= PSNR_BOUND_DB && c.max_abs_8bit <= MAX_DIFF_BOUND);
     let mean = shown.mean();
     if args.json {
         println!(
@@ -206,13 +213,22 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
             })
         );
     } else {
-        println!("{}: {} x {} -> {}", scene.name, width, height, out.display());
+        println!(
+            "{}: {} x {} -> {}",
+            scene.name,
+            width,
+            height,
+            out.display()
+        );
         println!("  environment prepared in {prepare_ms:.0} ms");
         if let Some((_, ms)) = &cpu {
             println!("  CPU (f32, all cores): {ms:.1} ms");
         }
         if let Some((_, ms)) = &gpu_result {
-            println!("  GPU ({}): {ms:.1} ms", adapter["name"].as_str().unwrap_or("?"));
+            println!(
+                "  GPU ({}): {ms:.1} ms",
+                adapter["name"].as_str().unwrap_or("?")
+            );
         }
         if let Some(c) = comparison {
             println!(

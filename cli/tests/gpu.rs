@@ -10,16 +10,8 @@ use refshade::wgsl::{self, Module};
 #[path = "../../examples/check_my_shader.rs"]
 mod example;
 
-fn adapter() -> Option<Gpu> {
-    match Gpu::new(None) {
-        Ok(g) => Some(g),
-        Err(e) if gpu::gpu_required_by_env() => panic!("REFSHADE_REQUIRE_GPU=1, but {e}"),
-        Err(e) => {
-            eprintln!("skipping: {e}");
-            None
-        }
-    }
-}
+mod support;
+use support::adapter;
 
 fn small_plan() -> Plan {
     Plan {

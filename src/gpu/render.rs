@@ -88,7 +88,10 @@ fn object_words(scene: &Scene) -> Words {
             w.i(k);
         }
         w.i(-1).i(-1);
-        w.f(s.uv_scale[0]).f(s.uv_scale[1]).u(u32::from(s.transparent)).u(0);
+        w.f(s.uv_scale[0])
+            .f(s.uv_scale[1])
+            .u(u32::from(s.transparent))
+            .u(0);
     }
     w
 }
@@ -113,8 +116,9 @@ fn grids<'a>(grids: impl Iterator<Item = (usize, usize, &'a [[f32; 4]])>) -> (Wo
 }
 
 impl Gpu {
-    /// Renders `scene` with `shaders/render.wgsl`; also returns the seconds the GPU work took
-    /// (upload, dispatch and read-back, not the shader's compilation).
+    /// Renders `scene` with the library's WGSL and `shaders/render.wgsl`
+    /// ([`wgsl::render_kernel`](crate::wgsl::render_kernel)); also returns the seconds the
+    /// GPU work took (upload, dispatch and read-back; the pipeline is built on the first call).
     pub fn render(
         &self,
         scene: &Scene,
@@ -122,12 +126,37 @@ impl Gpu {
         width: usize,
         height: usize,
     ) -> Result<(Image, f64), GpuError> {
+        self.render_with(&crate::wgsl::render_kernel(), scene, env, width, height)
+    }
+
+    /// [`Gpu::render`] with another whole shader in place of
+    /// [`wgsl::render_kernel`](crate::wgsl::render_kernel): the library's WGSL as you changed
+    /// it, composed with the render kernel, to compare a change against the CPU render. It
+    /// must keep `refshade_render` and the kernel's bindings.
+    pub fn render_with(
+        &self,
+        source: &str,
+        scene: &Scene,
+        env: &Environment,
+        width: usize,
+        height: usize,
+    ) -> Result<(Image, f64), GpuError> {
         validate(scene, width, height).map_err(|e| GpuError::Run(e.to_string()))?;
-        let pipeline = self.compute_pipeline_at(
-            "refshade_render",
-            &crate::wgsl::render_kernel(),
-            "refshade_render",
-        )?;
+        let pipeline = {
+            let mut cached = self
+                .render_pipeline
+                .lock()
+                .map_err(|_| GpuError::Run("the render pipeline's lock is poisoned".into()))?;
+            match &*cached {
+                Some((s, p)) if s == source => p.clone(),
+                _ => {
+                    let p =
+                        self.compute_pipeline_at("refshade_render", source, "refshade_render")?;
+                    *cached = Some((source.to_string(), p.clone()));
+                    p
+                }
+            }
+        };
         let start = Instant::now();
         let view = View::new(&scene.camera, width as u32, height as u32);
         let uniform = |label: &str, w: &Words| {

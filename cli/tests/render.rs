@@ -1,0 +1,158 @@
+//! `refshade render` on a real adapter (lavapipe in CI): the CPU and GPU images of every
+//! scene agree, a hundred lights sum like their single renders on the GPU too, missing maps
+//! render as their neutral maps there, and a broken shader fails the comparison. Without an
+//! adapter each test says why it skips, unless REFSHADE_REQUIRE_GPU=1 makes that a failure.
+
+use std::process::Command;
+
+use refshade::gpu;
+use refshade::render::{builtin_scene, compare, render_cpu, Texture, MAP_NAMES, NEUTRAL_TEXELS};
+
+mod support;
+use support::adapter;
+
+#[path = "../../tests/scenes/mod.rs"]
+mod scenes;
+use scenes::{hundred_lights, lit_grid, small_env, sum_of_single_renders, worst_relative};
+
+#[test]
+fn every_scene_agrees_on_cpu_and_gpu_at_256() {
+    let dir = std::env::temp_dir().join(format!("refshade-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for scene in ["grid", "textured", "furnace"] {
+        let (out, diff) = (
+            dir.join(format!("{scene}.png")),
+            dir.join(format!("{scene}-diff.png")),
+        );
+        let run = Command::new(env!("CARGO_BIN_EXE_refshade"))
+            .args([
+                "render",
+                "--scene",
+                scene,
+                "--size",
+                "256",
+                "--json",
+                "--compare",
+            ])
+            .arg(&diff)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        if run.status.code() == Some(3) {
+            assert!(
+                !gpu::gpu_required_by_env(),
+                "REFSHADE_REQUIRE_GPU=1, but no adapter"
+            );
+            eprintln!("skipping: {}", String::from_utf8_lossy(&run.stderr));
+            return;
+        }
+        let stdout = String::from_utf8_lossy(&run.stdout);
+        assert!(
+            run.status.success(),
+            "{scene}: {stdout} {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        let report: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+        println!("{scene}: {report}");
+        for key in [
+            "scene",
+            "size",
+            "cpu_ms",
+            "gpu_ms",
+            "adapter",
+            "psnr_db",
+            "max_abs_8bit",
+            "mean",
+        ] {
+            assert!(!report[key].is_null(), "{scene}: {key} missing in {report}");
+        }
+        let (psnr, max) = (
+            report["psnr_db"].as_f64().unwrap(),
+            report["max_abs_8bit"].as_u64().unwrap(),
+        );
+        assert!(psnr >= 45.0 && max <= 3, "{report}");
+        // On lavapipe, where this was measured (93 dB / 1 step at worst), hold it tighter.
+        if report["adapter"]["name"]
+            .as_str()
+            .unwrap_or("")
+            .starts_with("llvmpipe")
+        {
+            assert!(psnr >= 85.0 && max <= 1, "lavapipe: {report}");
+        }
+        for file in [&out, &diff] {
+            let image = image::open(file).unwrap();
+            assert_eq!((image.width(), image.height()), (256, 256));
+        }
+    }
+}
+
+#[test]
+fn a_broken_shade_wgsl_fails_the_comparison() {
+    let Some(gpu) = adapter() else { return };
+    let scene = builtin_scene("grid").unwrap();
+    let env = small_env(&scene.env);
+    let cpu = render_cpu::<f32>(&scene, &env, 64, 64).unwrap();
+    let (good, _) = gpu.render(&scene, &env, 64, 64).unwrap();
+    let fine = compare(&cpu, &good);
+    assert!(fine.psnr_db >= 45.0 && fine.max_abs_8bit <= 3, "{fine:?}");
+    // The diffuse weight (1 - F)(1 - m) of indirect light without its (1 - m).
+    let source = refshade::wgsl::render_kernel();
+    let broken = source.replace(
+        "* (vec3<f32>(1.0) - f) * diffuse_weight",
+        "* (vec3<f32>(1.0) - f)",
+    );
+    let broken = broken.replace(
+        "* max(vec3<f32>(1.0) - e, vec3<f32>(0.0)) * diffuse_weight",
+        "* max(vec3<f32>(1.0) - e, vec3<f32>(0.0))",
+    );
+    assert_ne!(broken, source);
+    let (bad, _) = gpu.render_with(&broken, &scene, &env, 64, 64).unwrap();
+    let caught = compare(&cpu, &bad);
+    println!("intact {fine:?}, broken {caught:?}");
+    assert!(
+        caught.psnr_db < 45.0 || caught.max_abs_8bit > 3,
+        "{caught:?}"
+    );
+}
+
+#[test]
+fn a_hundred_lights_on_the_gpu_sum_like_their_single_renders() {
+    let Some(gpu) = adapter() else { return };
+    let lights = hundred_lights(0x9e37_79b9);
+    let env = small_env(&refshade::env::Source::Uniform([0.0; 3]));
+    let size = 32;
+    let render = |scene| gpu.render(&scene, &env, size, size).unwrap().0.pixels;
+    let all = render(lit_grid(lights.clone()));
+    let sum = sum_of_single_renders(&lights, size * size, render);
+    let worst = worst_relative(&all, &sum, 1e-2);
+    println!("GPU: hundred lights vs the sum of singles, worst relative {worst:.2e}");
+    // f32 sums of 100 terms in another order: a few ulps per term.
+    assert!(worst < 2e-5, "{worst:e}");
+    // And the GPU's hundred-light image is the CPU's.
+    let cpu = render_cpu::<f32>(&lit_grid(lights), &env, size, size).unwrap();
+    let rgb: Vec<[f64; 3]> = all.iter().map(|p| [p[0], p[1], p[2]]).collect();
+    let close = worst_relative(&cpu.pixels, &rgb, 1e-2);
+    assert!(close < 1e-3, "CPU vs GPU, hundred lights: {close:e}");
+}
+
+#[test]
+fn missing_maps_render_as_their_neutral_maps_on_the_gpu() {
+    let Some(gpu) = adapter() else { return };
+    let scene = builtin_scene("textured").unwrap();
+    let env = small_env(&scene.env);
+    for (slot, name) in MAP_NAMES.iter().enumerate() {
+        let mut missing = scene.clone();
+        *missing.spheres[0].maps.slot_mut(slot) = None;
+        let mut neutral = scene.clone();
+        neutral.textures.push(Texture {
+            width: 4,
+            height: 4,
+            texels: vec![NEUTRAL_TEXELS[slot]; 16],
+        });
+        *neutral.spheres[0].maps.slot_mut(slot) = Some(neutral.textures.len() - 1);
+        let (a, _) = gpu.render(&missing, &env, 48, 48).unwrap();
+        let (b, _) = gpu.render(&neutral, &env, 48, 48).unwrap();
+        assert!(a == b, "{name}: missing and neutral maps differ on the GPU");
+    }
+}

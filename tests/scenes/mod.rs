@@ -1,0 +1,84 @@
+//! Scenes and environments that the render tests share (tests/render.rs on the CPU,
+//! cli/tests/render.rs on a GPU).
+#![allow(dead_code)]
+
+use refshade::env::Source;
+use refshade::light::{PunctualLight, MAX_LIGHTS};
+use refshade::render::{
+    builtin_scene, prepare_environment, Environment, EnvironmentSettings, Scene,
+};
+
+/// A small environment, quick to prepare: the identities the tests check do not depend on its
+/// size.
+pub fn small_env(source: &Source) -> Environment {
+    let settings = EnvironmentSettings {
+        size: 32,
+        levels: 5,
+        samples: 64,
+        lut_samples: 1024,
+        ..EnvironmentSettings::default()
+    };
+    prepare_environment(source, &settings).unwrap()
+}
+
+/// A fixed pseudo-random set of the most lights a pass takes; kinds cycle directional, point,
+/// spot.
+pub fn hundred_lights(seed: u32) -> Vec<PunctualLight<f32>> {
+    let mut state = seed;
+    let mut next = || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        f32::from(u16::try_from(state >> 16).unwrap()) / 65535.0
+    };
+    (0..MAX_LIGHTS)
+        .map(|k| PunctualLight {
+            position: glam::Vec3::new(8.0 * next() - 4.0, 8.0 * next() - 4.0, 1.0 + 4.0 * next()),
+            kind: (k % 3) as u32,
+            direction: glam::Vec3::new(next() - 0.5, next() - 0.5, -1.0),
+            range: 6.0 + 10.0 * next(),
+            color: glam::Vec3::new(next(), next(), next()),
+            intensity: 0.2 + 3.0 * next(),
+            cos_outer: 0.7 + 0.2 * next(),
+            cos_inner: 0.92 + 0.07 * next(),
+        })
+        .collect()
+}
+
+/// The grid in linear output (no tone mapping, no transfer) with no environment light, lit
+/// by `lights` alone: its image is linear in the lights.
+pub fn lit_grid(lights: Vec<PunctualLight<f32>>) -> Scene {
+    let mut scene = builtin_scene("grid").unwrap();
+    scene.env = Source::Uniform([0.0; 3]);
+    scene.options.tonemap = 5;
+    scene.options.output = 2;
+    scene.lights = lights;
+    scene
+}
+
+/// The largest relative difference of the RGB of two pixel lists, relative to `a` and never
+/// to less than `floor`.
+pub fn worst_relative(a: &[[f64; 4]], b: &[[f64; 3]], floor: f64) -> f64 {
+    let mut worst = 0.0f64;
+    for (p, q) in a.iter().zip(b) {
+        for c in 0..3 {
+            worst = worst.max((p[c] - q[c]).abs() / p[c].abs().max(floor));
+        }
+    }
+    worst
+}
+
+/// The per-pixel RGB sum of the renders `render` makes for each light alone.
+pub fn sum_of_single_renders(
+    lights: &[PunctualLight<f32>],
+    pixels: usize,
+    mut render: impl FnMut(Scene) -> Vec<[f64; 4]>,
+) -> Vec<[f64; 3]> {
+    let mut sum = vec![[0.0f64; 3]; pixels];
+    for light in lights {
+        for (s, p) in sum.iter_mut().zip(render(lit_grid(vec![*light]))) {
+            for c in 0..3 {
+                s[c] += p[c];
+            }
+        }
+    }
+    sum
+}
