@@ -31,8 +31,13 @@ use crate::shade::{display_color, shade_fragment, shade_lights, IndirectLight, S
 /// The built-in scenes, by `--scene` name.
 pub const SCENES: &[&str] = &["grid", "textured", "furnace"];
 
-/// The largest image side the renderer takes.
-pub const MAX_SIZE: usize = 4096;
+/// The largest image side the renderer takes: 2048² RGBA f32 pixels are 64 MiB, half the
+/// storage-buffer binding that every wgpu adapter offers.
+pub const MAX_SIZE: usize = 2048;
+
+/// The largest environment cube face [`prepare_environment`] takes: level 0 becomes a
+/// 2048 × 1024 equirectangular image, 32 MiB of RGBA f32.
+pub const MAX_ENV_SIZE: usize = 512;
 
 /// Why a render could not be made.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -307,9 +312,9 @@ pub fn prepare_environment(
     source: &Source,
     settings: &EnvironmentSettings,
 ) -> Result<Environment, RenderError> {
-    if !(1..=1024).contains(&settings.size) || !settings.size.is_power_of_two() {
+    if !(1..=MAX_ENV_SIZE).contains(&settings.size) || !settings.size.is_power_of_two() {
         return Err(RenderError::Setting(format!(
-            "environment size must be a power of two in [1, 1024], got {}",
+            "environment size must be a power of two in [1, {MAX_ENV_SIZE}], got {}",
             settings.size
         )));
     }

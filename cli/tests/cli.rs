@@ -436,3 +436,88 @@ fn malformed_environments_exit_2_with_a_clear_message() {
     assert_eq!(out.status.code(), Some(2));
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn render_rejects_bad_options_with_one_line() {
+    let dir = std::env::temp_dir().join(format!("refshade-badrender-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing.hdr");
+    let jpg = dir.join("out.jpg");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--scene", "teapot"], "unknown scene 'teapot'"),
+        (vec!["--size", "0"], "--size must be in [1, 2048]"),
+        (vec!["--size", "9000"], "--size must be in [1, 2048]"),
+        (vec!["--tonemap", "filmic"], "unknown tone mapper 'filmic'"),
+        (vec!["--transfer", "rec709"], "unknown transfer 'rec709'"),
+        (vec!["--output", "pq"], "unknown output transfer 'pq'"),
+        (vec!["--backend", "glide"], "unknown backend 'glide'"),
+        (vec!["--env", missing.to_str().unwrap()], "missing.hdr"),
+        (vec!["--env", "uniform:1,-2,3"], "uniform:R,G,B"),
+        (vec!["--size", "4", "--out", jpg.to_str().unwrap()], "must be a .png"),
+    ];
+    for (args, expected) in cases {
+        let mut all = vec!["render"];
+        all.extend(&args);
+        let out = refshade(&all);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn render_writes_a_png_of_the_requested_size() {
+    let dir = std::env::temp_dir().join(format!("refshade-render-cpu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("grid.png");
+    let out = refshade(&["render", "--size", "48", "--json", "--out", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["scene"], "grid");
+    assert_eq!(report["size"], 48);
+    assert!(report["gpu_ms"].is_null() && report["psnr_db"].is_null());
+    let image = image::open(&png).unwrap();
+    assert_eq!((image.width(), image.height()), (48, 48));
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn readme_pictures_are_what_the_renderer_draws() {
+    // docs/*.png are `refshade render --size 384` of each scene (CPU, f32): re-render and
+    // compare, so that a change to the shading cannot leave the README's pictures stale.
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    for (file, args) in [
+        ("grid.png", vec!["--scene", "grid"]),
+        ("textured.png", vec!["--scene", "textured"]),
+        ("furnace.png", vec!["--scene", "furnace"]),
+        ("furnace-single-scatter.png", vec!["--scene", "furnace", "--single-scatter"]),
+    ] {
+        let committed = image::open(format!("{root}/docs/{file}")).unwrap().to_rgb8();
+        let dir = std::env::temp_dir().join(format!("refshade-readme-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fresh_path = dir.join(file);
+        let mut all = vec!["render", "--size", "384", "--out", fresh_path.to_str().unwrap()];
+        all.extend(&args);
+        let out = refshade(&all);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let fresh = image::open(&fresh_path).unwrap().to_rgb8();
+        assert_eq!(fresh.dimensions(), committed.dimensions(), "{file}");
+        let (mut sum, mut max) = (0.0f64, 0u8);
+        for (a, b) in fresh.as_raw().iter().zip(committed.as_raw()) {
+            let d = a.abs_diff(*b);
+            sum += f64::from(d).powi(2);
+            max = max.max(d);
+        }
+        let mse = sum / fresh.as_raw().len() as f64;
+        let psnr = 10.0 * (255.0f64.powi(2) / mse.max(1e-12)).log10();
+        assert!(
+            psnr >= 45.0 && max <= 3,
+            "docs/{file} is stale (PSNR {psnr:.1} dB, max {max}): regenerate it with \
+             `cargo run --release -- render --size 384 --out docs/{file} {}`",
+            args.join(" ")
+        );
+        std::fs::remove_dir_all(dir).ok();
+    }
+}
