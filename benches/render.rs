@@ -54,13 +54,19 @@ fn main() {
         })
         .collect();
     report(
-        &format!("CPU f32, grid, {} lights ({threads} threads)", scene.lights.len()),
+        &format!(
+            "CPU f32, grid, {} lights ({threads} threads)",
+            scene.lights.len()
+        ),
         median_ms(|| {
             black_box(render_cpu::<f32>(&scene, &env, SIZE, SIZE).unwrap());
         }),
     );
     report(
-        &format!("CPU f64, grid, {} lights ({threads} threads)", scene.lights.len()),
+        &format!(
+            "CPU f64, grid, {} lights ({threads} threads)",
+            scene.lights.len()
+        ),
         median_ms(|| {
             black_box(render_cpu::<f64>(&scene, &env, SIZE, SIZE).unwrap());
         }),

@@ -453,7 +453,10 @@ fn render_rejects_bad_options_with_one_line() {
         (vec!["--backend", "glide"], "unknown backend 'glide'"),
         (vec!["--env", missing.to_str().unwrap()], "missing.hdr"),
         (vec!["--env", "uniform:1,-2,3"], "uniform:R,G,B"),
-        (vec!["--size", "4", "--out", jpg.to_str().unwrap()], "must be a .png"),
+        (
+            vec!["--size", "4", "--out", jpg.to_str().unwrap()],
+            "must be a .png",
+        ),
     ];
     for (args, expected) in cases {
         let mut all = vec!["render"];
@@ -472,8 +475,19 @@ fn render_writes_a_png_of_the_requested_size() {
     let dir = std::env::temp_dir().join(format!("refshade-render-cpu-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let png = dir.join("grid.png");
-    let out = refshade(&["render", "--size", "48", "--json", "--out", png.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = refshade(&[
+        "render",
+        "--size",
+        "48",
+        "--json",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(report["scene"], "grid");
     assert_eq!(report["size"], 48);
@@ -492,16 +506,31 @@ fn readme_pictures_are_what_the_renderer_draws() {
         ("grid.png", vec!["--scene", "grid"]),
         ("textured.png", vec!["--scene", "textured"]),
         ("furnace.png", vec!["--scene", "furnace"]),
-        ("furnace-single-scatter.png", vec!["--scene", "furnace", "--single-scatter"]),
+        (
+            "furnace-single-scatter.png",
+            vec!["--scene", "furnace", "--single-scatter"],
+        ),
     ] {
-        let committed = image::open(format!("{root}/docs/{file}")).unwrap().to_rgb8();
+        let committed = image::open(format!("{root}/docs/{file}"))
+            .unwrap()
+            .to_rgb8();
         let dir = std::env::temp_dir().join(format!("refshade-readme-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let fresh_path = dir.join(file);
-        let mut all = vec!["render", "--size", "384", "--out", fresh_path.to_str().unwrap()];
+        let mut all = vec![
+            "render",
+            "--size",
+            "384",
+            "--out",
+            fresh_path.to_str().unwrap(),
+        ];
         all.extend(&args);
         let out = refshade(&all);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let fresh = image::open(&fresh_path).unwrap().to_rgb8();
         assert_eq!(fresh.dimensions(), committed.dimensions(), "{file}");
         let (mut sum, mut max) = (0.0f64, 0u8);
