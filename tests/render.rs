@@ -5,11 +5,13 @@
 use refshade::env::Source;
 use refshade::light::PunctualLight;
 use refshade::render::{
-    builtin_scene, render_cpu, Environment, Image, Scene, Texture, View, MAP_NAMES, NEUTRAL_TEXELS,
+    builtin_scene, render_cpu, Environment, Image, Scene, Texture, View, MAP_NAMES,
 };
 
 mod scenes;
-use scenes::{hundred_lights, lit_grid, small_env, sum_of_single_renders, worst_relative};
+use scenes::{
+    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders, worst_relative,
+};
 
 /// Pixels whose centre ray hits a sphere well inside its silhouette, found in f64 here
 /// (independently of the renderer's intersection): the discriminant must exceed 1% of r².
@@ -139,7 +141,7 @@ fn a_missing_map_renders_exactly_as_its_neutral_map() {
     for (slot, name) in MAP_NAMES.iter().enumerate() {
         let missing = render_small(&with_constant_map(&scene, slot, None), &env);
         let neutral = render_small(
-            &with_constant_map(&scene, slot, Some(NEUTRAL_TEXELS[slot])),
+            &with_constant_map(&scene, slot, Some(neutral_texel(slot))),
             &env,
         );
         assert!(

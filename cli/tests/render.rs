@@ -6,14 +6,16 @@
 use std::process::Command;
 
 use refshade::gpu;
-use refshade::render::{builtin_scene, compare, render_cpu, Texture, MAP_NAMES, NEUTRAL_TEXELS};
+use refshade::render::{builtin_scene, compare, render_cpu, Texture, MAP_NAMES};
 
 mod support;
 use support::adapter;
 
 #[path = "../../tests/scenes/mod.rs"]
 mod scenes;
-use scenes::{hundred_lights, lit_grid, small_env, sum_of_single_renders, worst_relative};
+use scenes::{
+    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders, worst_relative,
+};
 
 #[test]
 fn every_scene_agrees_on_cpu_and_gpu_at_256() {
@@ -148,7 +150,7 @@ fn missing_maps_render_as_their_neutral_maps_on_the_gpu() {
         neutral.textures.push(Texture {
             width: 4,
             height: 4,
-            texels: vec![NEUTRAL_TEXELS[slot]; 16],
+            texels: vec![neutral_texel(slot); 16],
         });
         *neutral.spheres[0].maps.slot_mut(slot) = Some(neutral.textures.len() - 1);
         let (a, _) = gpu.render(&missing, &env, 48, 48).unwrap();

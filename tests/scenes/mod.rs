@@ -82,3 +82,14 @@ pub fn sum_of_single_renders(
     }
     sum
 }
+
+/// The neutral texel of map slot `slot` (render::MAP_NAMES order), written here rather than
+/// taken from the library: white for every map (glTF's multiplicative identity), the flat
+/// normal (0.5, 0.5, 1) for the normal map.
+pub fn neutral_texel(slot: usize) -> [f32; 4] {
+    if slot == 2 {
+        [0.5, 0.5, 1.0, 1.0]
+    } else {
+        [1.0; 4]
+    }
+}
