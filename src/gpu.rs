@@ -18,6 +18,7 @@ use crate::inputs::Batch;
 use crate::measure::Stats;
 use crate::wgsl;
 
+mod blend;
 mod render;
 
 /// Rows per dispatch: 2¹⁸ rows are 4096 workgroups of 64, within every adapter's limits.
@@ -792,33 +793,7 @@ impl Gpu {
         let module = self.module(&sig.name, &fragment_wrapper(library, sig))?;
         let format = wgpu::TextureFormat::Rgba32Float;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let pipeline = self
-            .device
-            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(&sig.name),
-                layout: None,
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("refshade_vs"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("refshade_fs"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            });
+        let pipeline = self.full_screen_pipeline(&sig.name, &module, format, None);
         if let Some(e) = pollster::block_on(scope.pop()) {
             return Err(GpuError::Shader {
                 function: sig.name.clone(),
@@ -837,64 +812,118 @@ impl Gpu {
                 layout: &pipeline.get_bind_group_layout(0),
                 entries: &Self::bind_entries(&params, reals.as_ref(), uints.as_ref(), None),
             });
-            let extent = wgpu::Extent3d {
-                width: FRAGMENT_WIDTH,
-                height,
-                depth_or_array_layers: 1,
-            };
-            let target = self.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("refshade target"),
-                size: extent,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            });
-            let view = target.create_view(&Default::default());
-            let bytes_per_row = FRAGMENT_WIDTH * 16;
-            let staging = self.staging(bytes_per_row as u64 * height as u64);
-            let mut encoder = self.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: None,
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    depth_stencil_attachment: None,
-                    timestamp_writes: None,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind, &[]);
-                pass.draw(0..3, 0..1);
-            }
-            encoder.copy_texture_to_buffer(
-                target.as_image_copy(),
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &staging,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(bytes_per_row),
-                        rows_per_image: Some(height),
-                    },
-                },
-                extent,
-            );
-            let texels = self.read_back(encoder, &staging)?;
+            let texels =
+                self.draw_and_read(format, FRAGMENT_WIDTH, height, 16, &[(&pipeline, &bind)])?;
             for i in 0..rows {
                 out.extend_from_slice(&texels[i * 4..i * 4 + os]);
             }
         }
         Ok(out)
+    }
+
+    /// A pipeline that draws `module`'s full-screen triangle (`refshade_vs`) with its
+    /// `refshade_fs` into one target of `format`, blended by `blend`.
+    fn full_screen_pipeline(
+        &self,
+        label: &str,
+        module: &wgpu::ShaderModule,
+        format: wgpu::TextureFormat,
+        blend: Option<wgpu::BlendState>,
+    ) -> wgpu::RenderPipeline {
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: None,
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("refshade_vs"),
+                    compilation_options: Default::default(),
+                    buffers: &[],
+                },
+                primitive: Default::default(),
+                depth_stencil: None,
+                multisample: Default::default(),
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some("refshade_fs"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+    }
+
+    /// Draws a full-screen triangle per (pipeline, bind group), in order and in one pass, into
+    /// a fresh `width` × `height` target of `format` cleared to black (so a later draw blends
+    /// over an earlier one), and reads the target back as 32-bit words.
+    fn draw_and_read(
+        &self,
+        format: wgpu::TextureFormat,
+        width: u32,
+        height: u32,
+        bytes_per_texel: u32,
+        draws: &[(&wgpu::RenderPipeline, &wgpu::BindGroup)],
+    ) -> Result<Vec<f32>, GpuError> {
+        let extent = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let target = self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("refshade target"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = target.create_view(&Default::default());
+        let bytes_per_row = width * bytes_per_texel;
+        let staging = self.staging(u64::from(bytes_per_row) * u64::from(height));
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: None,
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            for (pipeline, bind) in draws {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, *bind, &[]);
+                pass.draw(0..3, 0..1);
+            }
+        }
+        encoder.copy_texture_to_buffer(
+            target.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &staging,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(bytes_per_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            extent,
+        );
+        self.read_back(encoder, &staging)
     }
 
     /// Runs one catalogue entry through every path of `plan` and measures it.

@@ -218,3 +218,66 @@ fn wrappers_validate_for_every_entry() {
         }
     }
 }
+
+/// `x` rounded to the nearest half float (11 significant bits), for inputs that an
+/// `Rgba16Float` target stores exactly. Normal range only, which [0, 1] values above 2⁻¹⁴ are.
+fn to_half_grid(x: f32) -> f32 {
+    if x < 2f32.powi(-14) {
+        return 0.0;
+    }
+    let e = x.log2().floor();
+    let step = 2f32.powf(e - 10.0);
+    (x / step).round() * step
+}
+
+#[test]
+fn the_blend_twins_agree_with_the_fixed_function_blend_unit() {
+    let Some(gpu) = adapter() else { return };
+    let mut state = 0x2545_f491_u32;
+    let mut next = || {
+        state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        to_half_grid(f32::from(u16::try_from(state >> 16).unwrap()) / 65535.0)
+    };
+    let n = 4096;
+    let texel = |next: &mut dyn FnMut() -> f32| [next(), next(), next(), next()];
+    let mut src: Vec<[f32; 4]> = (0..n).map(|_| texel(&mut next)).collect();
+    let dst: Vec<[f32; 4]> = (0..n).map(|_| texel(&mut next)).collect();
+    // The ends of alpha, exactly.
+    src[0][3] = 0.0;
+    src[1][3] = 1.0;
+    for premultiplied in [false, true] {
+        let src: Vec<[f32; 4]> = if premultiplied {
+            let p = |s: &[f32; 4], c: usize| to_half_grid(s[c] * s[3]);
+            src.iter()
+                .map(|s| [p(s, 0), p(s, 1), p(s, 2), s[3]])
+                .collect()
+        } else {
+            src.clone()
+        };
+        let hardware = gpu.blend_fixed_function(&src, &dst, premultiplied).unwrap();
+        let (mut worst, mut worst_wrong) = (0.0f32, 0.0f32);
+        for ((s, d), h) in src.iter().zip(&dst).zip(&hardware) {
+            let (rgb, a) = (glam::Vec3::new(s[0], s[1], s[2]), s[3]);
+            let d3 = glam::Vec3::new(d[0], d[1], d[2]);
+            let ours = if premultiplied {
+                refshade::blend::blend_premultiplied::<f32>(rgb, a, d3)
+            } else {
+                refshade::blend::blend_over::<f32>(rgb, a, d3)
+            };
+            let ours_alpha = refshade::blend::blend_over_alpha(a, d[3]);
+            for (c, want) in [ours.x, ours.y, ours.z, ours_alpha].into_iter().enumerate() {
+                // One half-float step of the result (2⁻¹⁰ relative: the unit may round its
+                // products as well as its sum), and 2⁻¹⁴ absolute.
+                let err = (h[c] - want).abs() / (want.abs() * 2f32.powi(-10) + 2f32.powi(-14));
+                worst = worst.max(err);
+            }
+            // A plausible mistake, dst weighted by (1 - a)², is far outside that.
+            let wrong = rgb * a + d3 * (1.0 - a) * (1.0 - a);
+            worst_wrong = worst_wrong.max((h[0] - wrong.x).abs());
+        }
+        println!("blend unit vs twins (premultiplied {premultiplied}): worst {worst:.2} of the bound; a wrong equation misses by {worst_wrong:.3}");
+        assert!(worst <= 1.0, "premultiplied {premultiplied}: {worst}");
+        assert!(worst_wrong > 0.05);
+        assert_eq!(&hardware[1][..3], &src[1][..3], "alpha 1 keeps src");
+    }
+}
