@@ -47,12 +47,14 @@ fn shade_light(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, incidence: 
 //         direct += shade_light(surface, n, v, light_incidence(lights.lights[i], position, transfer));
 //     }
 
-// Indirect light by the split sum [Karis 2013], times occlusion. Single scattering:
+// Indirect light by the split sum [Karis 2013], times occlusion; n.v >= 1e-4 and roughness
+// in [0.045, 1], as the caller's reads. Single scattering:
 // specular_ibl + (1 - F_r)(1 - metallic) diffuse_ibl. Multiple scattering
 // [Fdez-Aguera 2019]: E = multiscatter_ibl weights the prefiltered radiance, (1 - E)(1 - m)
 // the diffuse.
 fn shade_indirect(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect: IndirectLight, multiscatter: u32) -> vec3<f32> {
     let n_dot_v = clamp(dot(n, v), REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
+    let r = clamp(surface.roughness, REFSHADE_MIN_SHADE_ROUGHNESS, 1.0);
     let f0 = refshade_base_reflectance(surface);
     let diffuse_weight = 1.0 - saturate(surface.metallic);
     let diffuse = diffuse_ibl(surface.albedo, indirect.irradiance);
@@ -62,8 +64,8 @@ fn shade_indirect(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect
         let prefiltered = clamp(indirect.prefiltered, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
         light = prefiltered * e + diffuse * max(vec3<f32>(1.0) - e, vec3<f32>(0.0)) * diffuse_weight;
     } else {
-        let f = fresnel_schlick_roughness(f0, n_dot_v, surface.roughness);
-        light = specular_ibl(indirect.prefiltered, f0, n_dot_v, surface.roughness, indirect.dfg) + diffuse * (vec3<f32>(1.0) - f) * diffuse_weight;
+        let f = fresnel_schlick_roughness(f0, n_dot_v, r);
+        light = specular_ibl(indirect.prefiltered, f0, n_dot_v, r, indirect.dfg) + diffuse * (vec3<f32>(1.0) - f) * diffuse_weight;
     }
     return light * saturate(surface.occlusion);
 }

@@ -124,7 +124,9 @@ pub fn shade_lights<T: Real>(
     sum
 }
 
-/// Indirect light by the split sum, times occlusion [Karis 2013]. Single scattering
+/// Indirect light by the split sum, times occlusion [Karis 2013]; shade-level, so n·v is
+/// clamped to ≥ 1e-4 and roughness to [0.045, 1], the values the caller's reads should use
+/// too. Single scattering
 /// (`multiscatter` 0): specular_ibl + (1 − F_r)(1 − metallic) · diffuse_ibl, F_r the
 /// roughness-aware Fresnel at n·v. Multiple scattering (1): E = FssEss + FmsEms of
 /// [`multiscatter_ibl`] weights the prefiltered radiance, and (1 − E)(1 − metallic) the
@@ -139,7 +141,12 @@ pub fn shade_indirect<T: Real>(
     multiscatter: u32,
 ) -> T::Vec3 {
     let n_dot_v = n.dot(v).clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
-    let roughness = Roughness(surface.roughness);
+    // Shade-level: the roughness that the LUT and the prefiltered level were read at.
+    let roughness = Roughness(
+        surface
+            .roughness
+            .clamp_to(T::lit(crate::brdf::MIN_SHADE_ROUGHNESS), T::ONE),
+    );
     let f0 = base_reflectance(surface);
     let one = T::Vec3::splat(T::ONE);
     let diffuse_weight = T::ONE - surface.metallic.saturate();
