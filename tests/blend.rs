@@ -10,13 +10,8 @@ fn fixed_function(src: f64, src_factor: f64, dst: f64, dst_factor: f64) -> f64 {
     src * src_factor + dst * dst_factor
 }
 
-fn unit() -> impl Strategy<Value = f64> {
-    0.0..=1.0f64
-}
-
-fn rgb() -> impl Strategy<Value = DVec3> {
-    (unit(), unit(), unit()).prop_map(|(r, g, b)| DVec3::new(r, g, b))
-}
+mod common;
+use common::strategies::{rgb, unit};
 
 proptest! {
     #[test]

@@ -20,13 +20,8 @@ fn srgb_decode(c: f64) -> f64 {
     }
 }
 
-fn unit() -> impl Strategy<Value = f64> {
-    0.0..=1.0f64
-}
-
-fn rgb() -> impl Strategy<Value = DVec3> {
-    (unit(), unit(), unit()).prop_map(|(r, g, b)| DVec3::new(r, g, b))
-}
+mod common;
+use common::strategies::{rgb, unit};
 
 proptest! {
     #[test]

@@ -176,3 +176,19 @@ pub fn dfg_quadrature(n_dot_v: f64, roughness: f64, height_correlated: bool) -> 
     });
     (scale, bias)
 }
+
+/// Proptest strategies the property tests share.
+pub mod strategies {
+    use glam::DVec3;
+    use proptest::prelude::*;
+
+    /// A value in [0, 1], ends included.
+    pub fn unit() -> impl Strategy<Value = f64> {
+        0.0..=1.0f64
+    }
+
+    /// A colour in [0, 1]³.
+    pub fn rgb() -> impl Strategy<Value = DVec3> {
+        (unit(), unit(), unit()).prop_map(|(r, g, b)| DVec3::new(r, g, b))
+    }
+}
