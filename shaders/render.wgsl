@@ -20,8 +20,8 @@ struct Frame {
     sh: array<vec4<f32>, 9>,   // SH9 radiance coefficients, xyz
 }
 
-// A sphere; maps0 = (base colour, metallic-roughness, normal, emissive), maps1 = (occlusion,
-// opacity, -, -): texture indices, -1 for a missing map.
+// A sphere; maps0 = (base colour, packed metallic-roughness, normal, emissive), maps1 =
+// (occlusion, opacity, metallic, roughness): texture indices, -1 for a missing map.
 struct Object {
     center: vec3<f32>,
     radius: f32,
@@ -235,7 +235,10 @@ fn refshade_shade_hit(s: Object, x: f32, y: f32, d: vec3<f32>, t: f32) -> vec4<f
     let mr = metallic_roughness_from_packed(refshade_map(s.maps0.y, uv, white).xyz);
     let normal = refshade_map(s.maps0.z, uv, vec4<f32>(0.5, 0.5, 1.0, 1.0));
     let emissive = refshade_map(s.maps0.w, uv, white);
-    let texels = MaterialTexels(base.xyz, base.w, mr.x, mr.y, emissive.xyz, refshade_map(s.maps1.x, uv, white).x, refshade_map(s.maps1.y, uv, white).x);
+    // Every map multiplies: the packed map's B and G by the separate maps' R.
+    let metallic = mr.x * refshade_map(s.maps1.z, uv, white).x;
+    let roughness = mr.y * refshade_map(s.maps1.w, uv, white).x;
+    let texels = MaterialTexels(base.xyz, base.w, metallic, roughness, emissive.xyz, refshade_map(s.maps1.x, uv, white).x, refshade_map(s.maps1.y, uv, white).x);
     let options = frame.options;
     let surface = resolve_material(s.factors, texels, options.transfer);
     let n = perturb_normal(n0, dp_dx, dp_dy, duv_dx, duv_dy, normal.xyz, frame.green);

@@ -93,29 +93,35 @@ impl Texture {
 }
 
 /// The map slots of a material, in the order of [`Maps::slots`] and of the WGSL twin.
-pub const MAP_NAMES: [&str; 6] = [
+pub const MAP_NAMES: [&str; 8] = [
     "base_color",
     "metallic_roughness",
     "normal",
     "emissive",
     "occlusion",
     "opacity",
+    "metallic",
+    "roughness",
 ];
 
 /// The texel a missing map reads as, per slot of [`MAP_NAMES`]: white (glTF's multiplicative
 /// identity) except the normal map's flat (0.5, 0.5, 1).
-pub const NEUTRAL_TEXELS: [[f32; 4]; 6] = [
+pub const NEUTRAL_TEXELS: [[f32; 4]; 8] = [
     [1.0, 1.0, 1.0, 1.0],
     [1.0, 1.0, 1.0, 1.0],
     [0.5, 0.5, 1.0, 1.0],
     [1.0, 1.0, 1.0, 1.0],
     [1.0, 1.0, 1.0, 1.0],
     [1.0, 1.0, 1.0, 1.0],
+    [1.0, 1.0, 1.0, 1.0],
+    [1.0, 1.0, 1.0, 1.0],
 ];
 
 /// Which texture (an index into [`Scene::textures`]) each map slot reads; `None` is missing.
-/// Metallic-roughness is glTF's packed map (G roughness, B metallic); occlusion and opacity
-/// read R.
+/// Metallic-roughness is glTF's packed map (G roughness, B metallic); the separate metallic
+/// and roughness maps, occlusion and opacity read R. A material may use the packed map, the
+/// separate ones, or both: like every map, each multiplies (metallic = factor × packed B ×
+/// separate R).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Maps {
     /// Base colour (RGB display-encoded, A coverage).
@@ -130,11 +136,15 @@ pub struct Maps {
     pub occlusion: Option<usize>,
     /// Opacity (R).
     pub opacity: Option<usize>,
+    /// Separate metallic map (R).
+    pub metallic: Option<usize>,
+    /// Separate roughness map (R).
+    pub roughness: Option<usize>,
 }
 
 impl Maps {
     /// The slots in the order of [`MAP_NAMES`].
-    pub fn slots(&self) -> [Option<usize>; 6] {
+    pub fn slots(&self) -> [Option<usize>; 8] {
         [
             self.base_color,
             self.metallic_roughness,
@@ -142,6 +152,8 @@ impl Maps {
             self.emissive,
             self.occlusion,
             self.opacity,
+            self.metallic,
+            self.roughness,
         ]
     }
 
@@ -153,7 +165,9 @@ impl Maps {
             2 => &mut self.normal,
             3 => &mut self.emissive,
             4 => &mut self.occlusion,
-            _ => &mut self.opacity,
+            5 => &mut self.opacity,
+            6 => &mut self.metallic,
+            _ => &mut self.roughness,
         }
     }
 }
@@ -456,12 +470,44 @@ pub fn scene_draw_order(scene: &Scene) -> Vec<usize> {
     draw_order(&items)
 }
 
-/// Checks a scene and size before a render.
-pub fn validate(scene: &Scene, width: usize, height: usize) -> Result<(), RenderError> {
+/// Checks a scene, its environment and the size before a render.
+pub fn validate(
+    scene: &Scene,
+    env: &Environment,
+    width: usize,
+    height: usize,
+) -> Result<(), RenderError> {
     if !(1..=MAX_SIZE).contains(&width) || !(1..=MAX_SIZE).contains(&height) {
         return Err(RenderError::Setting(format!(
             "image size must be in [1, {MAX_SIZE}], got {width} x {height}"
         )));
+    }
+    let c = &scene.camera;
+    let v = |a: [f32; 3]| DVec3::from_array(a.map(f64::from));
+    let view = v(c.target) - v(c.eye);
+    let finite = [c.eye, c.target, c.up]
+        .iter()
+        .flatten()
+        .all(|x| x.is_finite());
+    if !finite
+        || view.length() == 0.0
+        || view.cross(v(c.up)).length() <= 1e-9 * view.length() * v(c.up).length()
+        || !(c.fov_y_degrees > 0.0 && c.fov_y_degrees < 180.0)
+    {
+        return Err(RenderError::Setting(
+            "the camera needs finite eye, target and up, eye != target, up not along the \
+             view, and a field of view in (0, 180) degrees"
+                .into(),
+        ));
+    }
+    let levels_fit = !env.levels.is_empty()
+        && env.levels.iter().all(|l| {
+            l.width > 0 && l.height > 0 && l.offset + l.width * l.height <= env.texels.len()
+        });
+    if !levels_fit || env.lut_size == 0 || env.lut.len() != env.lut_size * env.lut_size {
+        return Err(RenderError::Setting(
+            "the environment's levels or LUT do not fit its texels".into(),
+        ));
     }
     for (i, s) in scene.spheres.iter().enumerate() {
         if !(s.radius > 0.0 && s.radius.is_finite()) {
@@ -785,8 +831,8 @@ fn shade_hit<T: Real>(p: &Prepared<T>, s: &Sphere, x: T, y: T, d: T::Vec3, t: T)
     let texels = MaterialTexels {
         base_color: T::Vec3::new(base[0], base[1], base[2]),
         base_alpha: base[3],
-        metallic: mr.x(),
-        roughness: mr.y(),
+        metallic: mr.x() * texel(6)[0],
+        roughness: mr.y() * texel(7)[0],
         emissive: T::Vec3::new(emissive[0], emissive[1], emissive[2]),
         occlusion: texel(4)[0],
         opacity: texel(5)[0],
@@ -879,7 +925,7 @@ pub fn render_cpu<T: Real>(
     width: usize,
     height: usize,
 ) -> Result<Image, RenderError> {
-    validate(scene, width, height)?;
+    validate(scene, env, width, height)?;
     let prepared = Prepared::<T> {
         scene,
         env,
@@ -1021,7 +1067,7 @@ fn fract(x: f64) -> f64 {
 /// The procedural maps of `textured`, on a tile grid of 8 × 4 per repeat: a two-colour
 /// checker, packed metallic-roughness (metal on alternate tiles, roughness varying across),
 /// a normal map of rounded tiles with grooves, emissive groove lines, occlusion darkening the
-/// grooves, and opacity holes in some tiles.
+/// grooves, opacity holes in some tiles, and a separate roughness map of streaks.
 fn textured_maps() -> Vec<Texture> {
     const W: usize = 256;
     const H: usize = 128;
@@ -1081,7 +1127,20 @@ fn textured_maps() -> Vec<Texture> {
         let o = if k % 5 == 1 && r2 < 0.09 { 0.15 } else { 1.0 };
         [o, o, o, 1.0]
     });
-    vec![base, metal_rough, normal, emissive, occlusion, opacity]
+    // A separate roughness map over the packed one: brushed diagonal streaks.
+    let streaks = Texture::from_fn(W, H, |u, v| {
+        let r = (0.75 + 0.25 * (40.0 * (u + v) * PI).sin()) as f32;
+        [r, r, r, 1.0]
+    });
+    vec![
+        base,
+        metal_rough,
+        normal,
+        emissive,
+        occlusion,
+        opacity,
+        streaks,
+    ]
 }
 
 /// `textured`: one sphere with every map (procedural), lit by the sky and three lights.
@@ -1096,6 +1155,8 @@ fn textured_scene() -> Scene {
         emissive: Some(3),
         occlusion: Some(4),
         opacity: Some(5),
+        metallic: None,
+        roughness: Some(6),
     };
     ball.uv_scale = [2.0, 1.0];
     ball.transparent = true;

@@ -175,3 +175,29 @@ fn cpu_f32_renders_stay_close_to_the_f64_reference() {
         );
     }
 }
+
+#[test]
+fn bad_cameras_and_environments_are_errors_not_panics() {
+    let scene = builtin_scene("furnace").unwrap();
+    let env = small_env(&scene.env);
+    let mut same = scene.clone();
+    same.camera.target = same.camera.eye;
+    let mut along = scene.clone();
+    along.camera.up = [0.0, 0.0, -1.0];
+    let mut nan = scene.clone();
+    nan.camera.eye[1] = f32::NAN;
+    let mut wide = scene.clone();
+    wide.camera.fov_y_degrees = 180.0;
+    for bad in [same, along, nan, wide] {
+        assert!(render_cpu::<f32>(&bad, &env, 8, 8).is_err());
+    }
+    let mut no_lut = env.clone();
+    no_lut.lut_size = 0;
+    let mut short = env.clone();
+    short.texels.truncate(3);
+    for bad in [no_lut, short] {
+        assert!(render_cpu::<f32>(&scene, &bad, 8, 8).is_err());
+    }
+    assert!(render_cpu::<f32>(&scene, &env, 0, 8).is_err());
+    assert!(render_cpu::<f32>(&scene, &env, 8, 8).is_ok());
+}

@@ -47,6 +47,9 @@ pub struct RenderArgs {
     /// Indirect light with single scattering only (the seed renderer's split sum).
     #[arg(long)]
     single_scatter: bool,
+    /// The normal maps' green convention: opengl (+Y up, as glTF) or directx.
+    #[arg(long, default_value = "opengl")]
+    green: String,
     /// The PNG to write (the GPU image with --gpu, the CPU image otherwise).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -131,6 +134,11 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
     if args.single_scatter {
         scene.options.multiscatter = 0;
     }
+    scene.green = choice(
+        refshade::normal::GREEN_CONVENTIONS,
+        &args.green,
+        "green convention",
+    )?;
     if let Some(spec) = &args.env {
         scene.env = crate::bake::source(spec)?;
     }

@@ -550,3 +550,48 @@ fn readme_pictures_are_what_the_renderer_draws() {
         std::fs::remove_dir_all(dir).ok();
     }
 }
+
+#[test]
+fn render_lights_a_scene_with_an_hdr_file() {
+    let dir = std::env::temp_dir().join(format!("refshade-render-hdr-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let hdr = dir.join("sky.hdr");
+    // A 16 x 8 equirectangular image: bright above the horizon, dark below.
+    let pixels: Vec<image::Rgb<f32>> = (0..16 * 8)
+        .map(|k| {
+            image::Rgb(if k / 16 < 4 {
+                [2.0, 2.5, 3.0]
+            } else {
+                [0.1, 0.08, 0.05]
+            })
+        })
+        .collect();
+    let file = std::fs::File::create(&hdr).unwrap();
+    image::codecs::hdr::HdrEncoder::new(file)
+        .encode(&pixels, 16, 8)
+        .unwrap();
+    let png = dir.join("lit.png");
+    let out = refshade(&[
+        "render",
+        "--scene",
+        "furnace",
+        "--size",
+        "32",
+        "--json",
+        "--env",
+        hdr.to_str().unwrap(),
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Tone mapping is off and the output gamma encoded: the top half (sky 2-3) saturates,
+    // the bottom (ground 0.1) does not, so the mean lies between.
+    let mean = report["mean"][0].as_f64().unwrap();
+    assert!(mean > 0.4 && mean < 0.95, "{report}");
+    std::fs::remove_dir_all(dir).ok();
+}

@@ -87,7 +87,6 @@ fn object_words(scene: &Scene) -> Words {
         for k in slot {
             w.i(k);
         }
-        w.i(-1).i(-1);
         w.f(s.uv_scale[0])
             .f(s.uv_scale[1])
             .u(u32::from(s.transparent))
@@ -141,7 +140,7 @@ impl Gpu {
         width: usize,
         height: usize,
     ) -> Result<(Image, f64), GpuError> {
-        validate(scene, width, height).map_err(|e| GpuError::Run(e.to_string()))?;
+        validate(scene, env, width, height).map_err(|e| GpuError::Run(e.to_string()))?;
         let pipeline = {
             let mut cached = self
                 .render_pipeline
