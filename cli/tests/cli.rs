@@ -470,25 +470,25 @@ fn render_rejects_bad_options_with_one_line() {
     std::fs::remove_dir_all(dir).ok();
 }
 
-#[test]
-fn render_writes_a_png_of_the_requested_size() {
-    let dir = std::env::temp_dir().join(format!("refshade-render-cpu-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let png = dir.join("grid.png");
-    let out = refshade(&[
-        "render",
-        "--size",
-        "48",
-        "--json",
-        "--out",
-        png.to_str().unwrap(),
-    ]);
+/// `refshade render ARGS --json`, which must succeed, and its report.
+fn render_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["render", "--json"];
+    all.extend(args);
+    let out = refshade(&all);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn render_writes_a_png_of_the_requested_size() {
+    let dir = std::env::temp_dir().join(format!("refshade-render-cpu-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("grid.png");
+    let report = render_json(&["--size", "48", "--out", png.to_str().unwrap()]);
     assert_eq!(report["scene"], "grid");
     assert_eq!(report["size"], 48);
     assert!(report["gpu_ms"].is_null() && report["psnr_db"].is_null());
@@ -571,24 +571,16 @@ fn render_lights_a_scene_with_an_hdr_file() {
         .encode(&pixels, 16, 8)
         .unwrap();
     let png = dir.join("lit.png");
-    let out = refshade(&[
-        "render",
+    let report = render_json(&[
         "--scene",
         "furnace",
         "--size",
         "32",
-        "--json",
         "--env",
         hdr.to_str().unwrap(),
         "--out",
         png.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     // Tone mapping is off and the output gamma encoded: the top half (sky 2-3) saturates,
     // the bottom (ground 0.1) does not, so the mean lies between.
     let mean = report["mean"][0].as_f64().unwrap();
