@@ -1396,7 +1396,12 @@ pub fn markdown_table() -> String {
             "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
             e.name,
             e.module.name(),
-            args.join(", ").replace('|', "\\|"),
+            // Escaped so that rustdoc (README.md is the crate's page) does not read [0,1] as a
+            // link.
+            args.join(", ")
+                .replace('|', "\\|")
+                .replace('[', "\\[")
+                .replace(']', "\\]"),
             e.output.word(),
             e.formula.replace('|', "\\|"),
             e.source,

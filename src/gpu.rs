@@ -732,8 +732,8 @@ impl Gpu {
         Ok(())
     }
 
-    /// Runs the literal wrapper on the finite rows of `batch` (at most [`LITERAL_ROWS`] of them, to keep
-    /// the shader small); returns the rows kept and their results.
+    /// Runs the literal wrapper on the finite rows of `batch` (at most 64 of them, to keep the
+    /// shader small); returns the rows kept and their results.
     pub fn run_literal(
         &self,
         library: &str,

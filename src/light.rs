@@ -42,7 +42,7 @@ pub const LIGHT_KINDS: &[&str] = &["directional", "point", "spot"];
 /// The most lights one shading pass takes: the length of the WGSL `LightList` array.
 pub const MAX_LIGHTS: usize = 100;
 
-/// A punctual light [KHR_lights_punctual].
+/// A punctual light (glTF KHR_lights_punctual).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PunctualLight<T: Real> {
     /// World position (point and spot lights).
