@@ -180,12 +180,14 @@ fn refshade_ray_direction(px: f32, py: f32) -> vec3<f32> {
     return refshade_normalize_or(frame.forward + frame.right * sx + frame.up * sy, frame.forward);
 }
 
-// The nearest front-facing hit t > 1e-4 of a ray with a sphere, or -1.
+// The nearest front-facing hit t > 1e-4 of a ray with a sphere, or -1. The discriminant is
+// r^2 - |oc - (oc.d) d|^2 [Haines et al. 2019], which does not cancel at the silhouette as
+// b^2 - (|oc|^2 - r^2) does, so that rounding or fused multiply-adds do not flip pixels.
 fn refshade_intersect(o: vec3<f32>, d: vec3<f32>, center: vec3<f32>, radius: f32) -> f32 {
     let oc = o - center;
     let b = dot(oc, d);
-    let c = dot(oc, oc) - radius * radius;
-    let disc = b * b - c;
+    let perp = oc - d * b;
+    let disc = radius * radius - dot(perp, perp);
     if !(disc >= 0.0) {
         return -1.0;
     }

@@ -713,13 +713,18 @@ fn ray_direction<T: Real>(view: &View, px: T, py: T) -> T::Vec3 {
         .normalize_or(v3::<T>(view.forward))
 }
 
-/// The nearest front-facing hit of the ray (o, d) with a sphere: t > 0, or none.
+/// The nearest front-facing hit of the ray (o, d) (d unit) with a sphere: t > 0, or none.
+///
+/// The discriminant is r² − |oc − (oc·d) d|², the squared half-chord from the ray's closest
+/// approach [Haines et al. 2019, Ray Tracing Gems ch. 7], not b² − (|oc|² − r²): near the
+/// silhouette the latter cancels (b² ≈ |oc|² ≈ 100 here), so rounding, or a GPU compiler's
+/// fused multiply-add, could flip a pixel between hit and miss.
 #[inline]
 fn intersect<T: Real>(o: T::Vec3, d: T::Vec3, center: T::Vec3, radius: T) -> Option<T> {
     let oc = o - center;
     let b = oc.dot(d);
-    let c = oc.dot(oc) - radius * radius;
-    let disc = b * b - c;
+    let perp = oc - d * b;
+    let disc = radius * radius - perp.dot(perp);
     if disc.is_nan() || disc < T::ZERO {
         return None;
     }
