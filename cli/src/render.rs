@@ -150,14 +150,26 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
             ))
         })?),
     };
+    let want_cpu = !args.gpu || args.compare.is_some();
+    let want_gpu = args.gpu || args.compare.is_some();
+    // The adapter first: without one there is nothing to prepare for.
+    let device = if want_gpu {
+        match Gpu::new(backends) {
+            Ok(d) => Some(d),
+            Err(e) => {
+                eprintln!("refshade: {e}");
+                return Ok(ExitCode::from(3));
+            }
+        }
+    } else {
+        None
+    };
     let start = Instant::now();
     let env = render::prepare_environment(&scene.env, &EnvironmentSettings::default())
         .map_err(|e| Usage(e.to_string()))?;
     let prepare_ms = start.elapsed().as_secs_f64() * 1e3;
     let (width, height) = (args.size, args.size);
 
-    let want_cpu = !args.gpu || args.compare.is_some();
-    let want_gpu = args.gpu || args.compare.is_some();
     let mut cpu = None;
     if want_cpu {
         let start = Instant::now();
@@ -167,14 +179,7 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
     }
     let mut gpu_result = None;
     let mut adapter = serde_json::Value::Null;
-    if want_gpu {
-        let device = match Gpu::new(backends) {
-            Ok(d) => d,
-            Err(e) => {
-                eprintln!("refshade: {e}");
-                return Ok(ExitCode::from(3));
-            }
-        };
+    if let Some(device) = &device {
         let a = device.adapter();
         adapter = json!({"name": a.name, "backend": a.backend, "driver": a.driver});
         let (image, seconds) = device

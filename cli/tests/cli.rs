@@ -587,3 +587,22 @@ fn render_lights_a_scene_with_an_hdr_file() {
     assert!(mean > 0.4 && mean < 0.95, "{report}");
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn render_without_the_asked_for_adapter_exits_3() {
+    // No DirectX 12 adapter exists on Linux (or Metal off macOS): --gpu and --compare need one.
+    let backend = if cfg!(target_os = "windows") {
+        "metal"
+    } else {
+        "dx12"
+    };
+    for mode in [vec!["--gpu"], vec!["--compare", "never-written.png"]] {
+        let mut args = vec!["render", "--size", "4", "--backend", backend];
+        args.extend(&mode);
+        let out = refshade(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(3), "{mode:?}: {stderr}");
+        assert!(stderr.contains("no GPU adapter"), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    }
+}
