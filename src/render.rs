@@ -945,15 +945,25 @@ pub fn render_cpu<T: Real>(
         sh9: env.sh9.map(v3::<T>),
     };
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let rows_per = height.div_ceil(threads);
+    // Bands of a few rows dealt out in turn, so that every thread gets its share of the
+    // spheres and of the cheap sky.
+    const BAND_ROWS: usize = 4;
     let mut pixels = vec![[0.0f64; 4]; width * height];
+    // (band index, its pixels), per thread.
+    type Band<'a> = (usize, &'a mut [[f64; 4]]);
+    let mut work: Vec<Vec<Band>> = (0..threads).map(|_| Vec::new()).collect();
+    for (band, out) in pixels.chunks_mut(BAND_ROWS * width).enumerate() {
+        work[band % threads].push((band, out));
+    }
     std::thread::scope(|scope| {
-        for (chunk, out) in pixels.chunks_mut(rows_per * width).enumerate() {
+        for bands in work {
             let prepared = &prepared;
             scope.spawn(move || {
-                for (k, px) in out.iter_mut().enumerate() {
-                    let (x, y) = (k % width, chunk * rows_per + k / width);
-                    *px = pixel(prepared, x, y).map(T::to_f64);
+                for (band, out) in bands {
+                    for (k, px) in out.iter_mut().enumerate() {
+                        let (x, y) = (k % width, band * BAND_ROWS + k / width);
+                        *px = pixel(prepared, x, y).map(T::to_f64);
+                    }
                 }
             });
         }
