@@ -1082,7 +1082,8 @@ fn fract(x: f64) -> f64 {
 /// The procedural maps of `textured`, on a tile grid of 8 × 4 per repeat: a two-colour
 /// checker, packed metallic-roughness (metal on alternate tiles, roughness varying across),
 /// a normal map of rounded tiles with grooves, emissive groove lines, occlusion darkening the
-/// grooves, opacity holes in some tiles, and a separate roughness map of streaks.
+/// grooves, opacity holes in some tiles, and separate roughness (streaks) and metallic
+/// (dielectric specks) maps that multiply the packed one.
 fn textured_maps() -> Vec<Texture> {
     const W: usize = 256;
     const H: usize = 128;
@@ -1147,6 +1148,16 @@ fn textured_maps() -> Vec<Texture> {
         let r = (0.75 + 0.25 * (40.0 * (u + v) * PI).sin()) as f32;
         [r, r, r, 1.0]
     });
+    // A separate metallic map over the packed one: dielectric specks (rust) on the metal.
+    let specks = Texture::from_fn(W, H, |u, v| {
+        let (a, b) = (fract(u * 48.0), fract(v * 24.0));
+        let m = if (a - 0.5).powi(2) + (b - 0.5).powi(2) < 0.04 {
+            0.0
+        } else {
+            1.0
+        };
+        [m, m, m, 1.0]
+    });
     vec![
         base,
         metal_rough,
@@ -1155,6 +1166,7 @@ fn textured_maps() -> Vec<Texture> {
         occlusion,
         opacity,
         streaks,
+        specks,
     ]
 }
 
@@ -1170,7 +1182,7 @@ fn textured_scene() -> Scene {
         emissive: Some(3),
         occlusion: Some(4),
         opacity: Some(5),
-        metallic: None,
+        metallic: Some(7),
         roughness: Some(6),
     };
     ball.uv_scale = [2.0, 1.0];
