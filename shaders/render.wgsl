@@ -45,6 +45,9 @@ struct Object {
 
 const REFSHADE_TWO_PI: f32 = 6.283185307179586;
 
+// The most transparent objects a scene may hold (render::MAX_TRANSPARENT).
+const REFSHADE_MAX_TRANSPARENT: u32 = 8u;
+
 fn refshade_lerp4(a: vec4<f32>, b: vec4<f32>, t: f32) -> vec4<f32> {
     return a + (b - a) * t;
 }
@@ -294,17 +297,29 @@ fn refshade_render(@builtin(global_invocation_id) id: vec3<u32>) {
     if nearest >= 0 {
         color = refshade_shade_hit(objects[nearest], x, y, d, depth).xyz;
     }
+    // The transparent hits in front of the opaque one, in draw order (back to front; the host
+    // allows at most REFSHADE_MAX_TRANSPARENT transparent objects), shaded after the search
+    // rather than inside it: a call inside the search loop ran for every iteration on
+    // lavapipe (1.6 s against 0.18 s for the grid at 512 x 512).
+    var hit_object: array<u32, REFSHADE_MAX_TRANSPARENT>;
+    var hit_t: array<f32, REFSHADE_MAX_TRANSPARENT>;
+    var hits = 0u;
     for (var i = 0u; i < frame.object_count; i++) {
         let s = objects[i];
         if s.transparent == 0u {
             continue;
         }
         let t = refshade_intersect(o, d, s.center, s.radius);
-        if t > 0.0 && t < depth {
-            let c = refshade_shade_hit(s, x, y, d, t);
-            color = blend_over(c.xyz, c.w, color);
-            alpha = blend_over_alpha(c.w, alpha);
+        if t > 0.0 && t < depth && hits < REFSHADE_MAX_TRANSPARENT {
+            hit_object[hits] = i;
+            hit_t[hits] = t;
+            hits += 1u;
         }
+    }
+    for (var k = 0u; k < hits; k++) {
+        let c = refshade_shade_hit(objects[hit_object[k]], x, y, d, hit_t[k]);
+        color = blend_over(c.xyz, c.w, color);
+        alpha = blend_over_alpha(c.w, alpha);
     }
     pixels[id.y * frame.width + id.x] = vec4<f32>(color, alpha);
 }

@@ -35,6 +35,10 @@ pub const SCENES: &[&str] = &["grid", "textured", "furnace"];
 /// storage-buffer binding that every wgpu adapter offers.
 pub const MAX_SIZE: usize = 2048;
 
+/// The most transparent objects a scene may hold: the GPU kernel collects a pixel's
+/// transparent hits into a list this long before it shades them.
+pub const MAX_TRANSPARENT: usize = 8;
+
 /// The largest environment cube face [`prepare_environment`] takes: level 0 becomes a
 /// 2048 × 1024 equirectangular image, 32 MiB of RGBA f32.
 pub const MAX_ENV_SIZE: usize = 512;
@@ -508,6 +512,12 @@ pub fn validate(
         return Err(RenderError::Setting(
             "the environment's levels or LUT do not fit its texels".into(),
         ));
+    }
+    let transparent = scene.spheres.iter().filter(|s| s.transparent).count();
+    if transparent > MAX_TRANSPARENT {
+        return Err(RenderError::Setting(format!(
+            "at most {MAX_TRANSPARENT} transparent spheres, got {transparent}"
+        )));
     }
     for (i, s) in scene.spheres.iter().enumerate() {
         if !(s.radius > 0.0 && s.radius.is_finite()) {

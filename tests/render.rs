@@ -199,5 +199,15 @@ fn bad_cameras_and_environments_are_errors_not_panics() {
         assert!(render_cpu::<f32>(&scene, &bad, 8, 8).is_err());
     }
     assert!(render_cpu::<f32>(&scene, &env, 0, 8).is_err());
+    let mut crowded = scene.clone();
+    let glass = refshade::render::Sphere {
+        transparent: true,
+        ..crowded.spheres[0]
+    };
+    crowded.spheres.extend(std::iter::repeat_n(
+        glass,
+        refshade::render::MAX_TRANSPARENT + 1,
+    ));
+    assert!(render_cpu::<f32>(&crowded, &env, 8, 8).is_err());
     assert!(render_cpu::<f32>(&scene, &env, 8, 8).is_ok());
 }
