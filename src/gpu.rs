@@ -198,15 +198,19 @@ pub fn compute_wrapper(library: &str, sig: &Signature) -> String {
     s
 }
 
+/// The vertex stage of a full-screen triangle, `refshade_vs`.
+pub const FULL_SCREEN_VERTEX: &str = "@vertex
+fn refshade_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {
+    let p = vec2<f32>(f32((v << 1u) & 2u), f32(v & 2u));
+    return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
+}
+";
+
 /// The fragment wrapper: a full-screen triangle whose fragment (x, y) evaluates row
 /// y · width + x into an `Rgba32Float` target.
 pub fn fragment_wrapper(library: &str, sig: &Signature) -> String {
     let (mut s, body) = wrapper_parts(library, sig, "fragment");
-    s.push_str(
-        "@vertex\nfn refshade_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {\n    \
-         let p = vec2<f32>(f32((v << 1u) & 2u), f32(v & 2u));\n    \
-         return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);\n}\n",
-    );
+    s.push_str(FULL_SCREEN_VERTEX);
     s.push_str("@fragment\nfn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {\n");
     s.push_str("    let i = u32(frag.y) * refshade_params.width + u32(frag.x);\n");
     s.push_str("    if i >= refshade_params.count { return vec4<f32>(0.0); }\n");
@@ -858,9 +862,51 @@ impl Gpu {
             })
     }
 
+    /// Runs your fragment shader over a `width` × `height` `Rgba32Float` target and returns
+    /// its pixels, row-major from the top: `source` (your WGSL, with any library modules it
+    /// calls prepended) must define `refshade_fs(@builtin(position) frag: vec4<f32>) ->
+    /// @location(0) vec4<f32>` and no bindings; the full-screen vertex stage `refshade_vs`
+    /// ([`FULL_SCREEN_VERTEX`]) is added. For what only a fragment stage can do, such as
+    /// `dpdx`/`dpdy` (`fragment_perturb_normal`). Width and height are at most 4096.
+    pub fn run_fragment_shader(
+        &self,
+        source: &str,
+        width: u32,
+        height: u32,
+    ) -> Result<Vec<[f32; 4]>, GpuError> {
+        if !(1..=4096).contains(&width) || !(1..=4096).contains(&height) {
+            return Err(GpuError::Run(format!(
+                "fragment target must be 1 to 4096 texels on a side, got {width} x {height}"
+            )));
+        }
+        let module = self.module(
+            "fragment shader",
+            &format!("{source}\n{FULL_SCREEN_VERTEX}"),
+        )?;
+        let format = wgpu::TextureFormat::Rgba32Float;
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let pipeline = self.full_screen_pipeline("fragment shader", &module, format, None);
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[],
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Shader {
+                function: "refshade_fs".into(),
+                message: e.to_string(),
+            });
+        }
+        let texels = self.draw_and_read(format, width, height, 16, &[(&pipeline, &bind)])?;
+        Ok(texels
+            .chunks_exact(4)
+            .map(|t| [t[0], t[1], t[2], t[3]])
+            .collect())
+    }
+
     /// Draws a full-screen triangle per (pipeline, bind group), in order and in one pass, into
     /// a fresh `width` × `height` target of `format` cleared to black (so a later draw blends
-    /// over an earlier one), and reads the target back as 32-bit words.
+    /// over an earlier one), and reads the target back as 32-bit words, rows packed.
     fn draw_and_read(
         &self,
         format: wgpu::TextureFormat,
@@ -885,7 +931,8 @@ impl Gpu {
             view_formats: &[],
         });
         let view = target.create_view(&Default::default());
-        let bytes_per_row = width * bytes_per_texel;
+        // A copy's rows are padded to a multiple of 256 bytes.
+        let bytes_per_row = (width * bytes_per_texel).div_ceil(256) * 256;
         let staging = self.staging(u64::from(bytes_per_row) * u64::from(height));
         let mut encoder = self.device.create_command_encoder(&Default::default());
         {
@@ -923,7 +970,16 @@ impl Gpu {
             },
             extent,
         );
-        self.read_back(encoder, &staging)
+        let words = self.read_back(encoder, &staging)?;
+        let (row_words, pitch) = (
+            (width * bytes_per_texel / 4) as usize,
+            (bytes_per_row / 4) as usize,
+        );
+        Ok(words
+            .chunks_exact(pitch)
+            .flat_map(|row| &row[..row_words])
+            .copied()
+            .collect())
     }
 
     /// Runs one catalogue entry through every path of `plan` and measures it.

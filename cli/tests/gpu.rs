@@ -281,3 +281,53 @@ fn the_blend_twins_agree_with_the_fixed_function_blend_unit() {
         assert_eq!(&hardware[1][..3], &src[1][..3], "alpha 1 keeps src");
     }
 }
+
+#[test]
+fn fragment_perturb_normal_takes_the_derivatives_of_the_fragment_stage() {
+    let Some(gpu) = adapter() else { return };
+    // A tilted plane and a planar UV mapping, linear in the pixel position, so that dpdx and
+    // dpdy are exact: dp/dx = (0.01, 0, 0.003), dp/dy = (0, 0.02, 0), duv/dx = (1/64, 0),
+    // duv/dy = (0, -1/32). The texel varies per pixel; both green conventions.
+    let (w, h) = (64u32, 32u32);
+    for green in [0u32, 1] {
+        let source = format!(
+            "{}\nfn texel_at(frag: vec4<f32>) -> vec3<f32> {{
+    return vec3<f32>(fract(frag.x * 0.37), fract(frag.y * 0.23), 0.5 + 0.5 * fract(frag.x * 0.11 + frag.y * 0.07));
+}}
+@fragment
+fn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {{
+    let position = vec3<f32>(0.01 * frag.x, 0.02 * frag.y, 0.003 * frag.x);
+    let uv = vec2<f32>(frag.x / 64.0, 1.0 - frag.y / 32.0);
+    let n = normalize(vec3<f32>(-0.003, 0.0, 0.01));
+    return vec4<f32>(fragment_perturb_normal(n, position, uv, texel_at(frag), {green}u), 1.0);
+}}",
+            wgsl::compose(&[Module::Normal])
+        );
+        let pixels = gpu.run_fragment_shader(&source, w, h).unwrap();
+        let mut worst = 0.0f64;
+        for (k, p) in pixels.iter().enumerate() {
+            let (fx, fy) = ((k as u32 % w) as f64 + 0.5, (k as u32 / w) as f64 + 0.5);
+            let fract = |x: f64| x - x.floor();
+            let texel = glam::DVec3::new(
+                fract(fx * 0.37),
+                fract(fy * 0.23),
+                0.5 + 0.5 * fract(fx * 0.11 + fy * 0.07),
+            );
+            let want = refshade::normal::perturb_normal::<f64>(
+                glam::DVec3::new(-0.003, 0.0, 0.01).normalize(),
+                glam::DVec3::new(0.01, 0.0, 0.003),
+                glam::DVec3::new(0.0, 0.02, 0.0),
+                glam::DVec2::new(1.0 / 64.0, 0.0),
+                glam::DVec2::new(0.0, -1.0 / 32.0),
+                texel,
+                green,
+            );
+            for c in 0..3 {
+                worst = worst.max((f64::from(p[c]) - want[c]).abs());
+            }
+        }
+        println!("fragment_perturb_normal (green {green}) vs perturb_normal with exact derivatives: {worst:.2e}");
+        // f32 derivatives of f32 positions: 1.1e-5 measured on lavapipe.
+        assert!(worst < 5e-5, "green {green}: {worst:e}");
+    }
+}
