@@ -1,4 +1,5 @@
-// refshade light.wgsl: punctual light falloffs. Twin of src/light.rs.
+// refshade light.wgsl: punctual light falloffs. Twin of src/light.rs. Needs color and normal
+// (refshade_normalize_or).
 
 // Windowed inverse-square falloff [Karis 2013]: saturate(1 - (d/r)^4)^2 / (d^2 + 1).
 fn distance_falloff(distance: f32, radius: f32) -> f32 {
@@ -49,15 +50,10 @@ struct Incidence {
     radiance: vec3<f32>,
 }
 
-fn refshade_normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
-    let len2 = dot(v, v);
-    return select(vec3<f32>(0.0), v / sqrt(len2), len2 > 0.0 && len2 < 3.0e38);
-}
-
 // decode(colour) intensity, times distance_falloff (point, spot) and spot_falloff (spot).
 fn light_incidence(light: PunctualLight, position: vec3<f32>, transfer: u32) -> Incidence {
     let emitted = decode_color(light.color, transfer) * clamp(light.intensity, 0.0, 1e18);
-    let axis = refshade_normalize_or_zero(light.direction);
+    let axis = refshade_normalize_or(light.direction, vec3<f32>(0.0));
     if light.kind == 0u {
         return Incidence(-axis, emitted);
     }
@@ -66,7 +62,7 @@ fn light_incidence(light: PunctualLight, position: vec3<f32>, transfer: u32) -> 
     }
     let to_light = light.position - position;
     let d2 = dot(to_light, to_light);
-    let l = refshade_normalize_or_zero(to_light);
+    let l = refshade_normalize_or(to_light, vec3<f32>(0.0));
     var attenuation = distance_falloff(sqrt(d2), light.range);
     if light.kind == 2u {
         attenuation = attenuation * spot_falloff(-dot(l, axis), light.cos_outer, light.cos_inner);

@@ -20,7 +20,8 @@ pub enum Module {
     Ibl,
     /// `normal.wgsl`: normal mapping.
     Normal,
-    /// `light.wgsl`: punctual lights, their falloffs and the light list. Needs `color`.
+    /// `light.wgsl`: punctual lights, their falloffs and the light list. Needs `color` and
+    /// `normal`.
     Light,
     /// `material.wgsl`: material factors, texels and the linear surface. Needs `color`.
     Material,
@@ -80,7 +81,8 @@ impl Module {
         match self {
             Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
             Module::Ibl => &[Module::Brdf],
-            Module::Light | Module::Material => &[Module::Color],
+            Module::Light => &[Module::Color, Module::Normal],
+            Module::Material => &[Module::Color],
             Module::Shade => &[
                 Module::Color,
                 Module::Tonemap,
