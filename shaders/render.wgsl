@@ -13,7 +13,7 @@ struct Frame {
     up: vec3<f32>,             // scaled by tan(fov / 2)
     level_count: u32,
     options: ShadeOptions,
-    lut_size: u32,
+    first_env_grid: u32,       // the environment's levels, then the LUT, follow the textures
     green: u32,
     _pad0: u32,
     _pad1: u32,
@@ -36,12 +36,12 @@ struct Object {
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(0) @binding(1) var<uniform> lights: LightList;
 @group(0) @binding(2) var<storage, read> objects: array<Object>;
+// Every grid the kernel reads, in one buffer: the material textures, then the environment's
+// levels, then the LUT (scale, bias, 0, 0). grids[g] = (offset, width, height, edges), edges
+// bit 0 clamping x and bit 1 clamping y (otherwise the axis repeats).
 @group(0) @binding(3) var<storage, read> texels: array<vec4<f32>>;
-@group(0) @binding(4) var<storage, read> texture_info: array<vec4<u32>>;   // offset, width, height
-@group(0) @binding(5) var<storage, read> env_texels: array<vec4<f32>>;
-@group(0) @binding(6) var<storage, read> env_info: array<vec4<u32>>;       // offset, width, height
-@group(0) @binding(7) var<storage, read> lut: array<vec2<f32>>;
-@group(0) @binding(8) var<storage, read_write> pixels: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> grids: array<vec4<u32>>;
+@group(0) @binding(5) var<storage, read_write> pixels: array<vec4<f32>>;
 
 const REFSHADE_TWO_PI: f32 = 6.283185307179586;
 
@@ -52,35 +52,37 @@ fn refshade_lerp4(a: vec4<f32>, b: vec4<f32>, t: f32) -> vec4<f32> {
     return a + (b - a) * t;
 }
 
-// Bilinear read of a row-major grid at texel coordinates (fx, fy), x wrapped, y wrapped or
-// clamped; the grid starts at `offset` of `texels` (textures) or `env_texels` (environment).
-fn refshade_texture_tap(offset: u32, width: i32, height: i32, x: i32, y: i32) -> vec4<f32> {
-    let xi = ((x % width) + width) % width;
-    let yi = ((y % height) + height) % height;
-    return texels[offset + u32(yi * width + xi)];
+// A tap index along an axis of n texels: clamped to the edge, or repeated.
+fn refshade_edge(i: i32, n: i32, clamp_axis: bool) -> i32 {
+    return select(((i % n) + n) % n, clamp(i, 0, n - 1), clamp_axis);
 }
 
-fn refshade_env_tap(offset: u32, width: i32, height: i32, x: i32, y: i32) -> vec4<f32> {
-    let xi = ((x % width) + width) % width;
-    let yi = clamp(y, 0, height - 1);
-    return env_texels[offset + u32(yi * width + xi)];
-}
-
-// A texture read with repeat.
-fn refshade_sample_texture(index: i32, uv: vec2<f32>) -> vec4<f32> {
-    let info = texture_info[index];
+// Bilinear read of grid g at uv (texel centres at (i + 0.5) / n), each axis clamped or
+// repeated by the grid's edges: the one reader of textures, environment levels and the LUT.
+fn refshade_bilinear(g: u32, uv: vec2<f32>) -> vec4<f32> {
+    let info = grids[g];
     let w = i32(info.y);
     let h = i32(info.z);
-    let fx = uv.x * f32(info.y) - 0.5;
-    let fy = uv.y * f32(info.z) - 0.5;
+    let clamp_x = (info.w & 1u) != 0u;
+    let clamp_y = (info.w & 2u) != 0u;
+    var fx = uv.x * f32(info.y) - 0.5;
+    var fy = uv.y * f32(info.z) - 0.5;
+    if clamp_x {
+        fx = clamp(fx, 0.0, f32(info.y - 1u));
+    }
+    if clamp_y {
+        fy = clamp(fy, 0.0, f32(info.z - 1u));
+    }
     let x0 = floor(fx);
     let y0 = floor(fy);
     let tx = fx - x0;
     let ty = fy - y0;
-    let xi = i32(x0);
-    let yi = i32(y0);
-    let top = refshade_lerp4(refshade_texture_tap(info.x, w, h, xi, yi), refshade_texture_tap(info.x, w, h, xi + 1, yi), tx);
-    let bottom = refshade_lerp4(refshade_texture_tap(info.x, w, h, xi, yi + 1), refshade_texture_tap(info.x, w, h, xi + 1, yi + 1), tx);
+    let xa = refshade_edge(i32(x0), w, clamp_x);
+    let xb = refshade_edge(i32(x0) + 1, w, clamp_x);
+    let ya = u32(refshade_edge(i32(y0), h, clamp_y) * w);
+    let yb = u32(refshade_edge(i32(y0) + 1, h, clamp_y) * w);
+    let top = refshade_lerp4(texels[info.x + ya + u32(xa)], texels[info.x + ya + u32(xb)], tx);
+    let bottom = refshade_lerp4(texels[info.x + yb + u32(xa)], texels[info.x + yb + u32(xb)], tx);
     return refshade_lerp4(top, bottom, ty);
 }
 
@@ -126,21 +128,7 @@ fn refshade_equirect_uv(d: vec3<f32>) -> vec2<f32> {
 }
 
 fn refshade_sample_level(level: u32, d: vec3<f32>) -> vec4<f32> {
-    let info = env_info[level];
-    let w = i32(info.y);
-    let h = i32(info.z);
-    let uv = refshade_equirect_uv(d);
-    let fx = uv.x * f32(info.y) - 0.5;
-    let fy = clamp(uv.y * f32(info.z) - 0.5, 0.0, f32(info.z - 1u));
-    let x0 = floor(fx);
-    let y0 = floor(fy);
-    let tx = fx - x0;
-    let ty = fy - y0;
-    let xi = i32(x0);
-    let yi = i32(y0);
-    let top = refshade_lerp4(refshade_env_tap(info.x, w, h, xi, yi), refshade_env_tap(info.x, w, h, xi + 1, yi), tx);
-    let bottom = refshade_lerp4(refshade_env_tap(info.x, w, h, xi, yi + 1), refshade_env_tap(info.x, w, h, xi + 1, yi + 1), tx);
-    return refshade_lerp4(top, bottom, ty);
+    return refshade_bilinear(frame.first_env_grid + level, refshade_equirect_uv(d));
 }
 
 // The environment at a fractional level, linear between two levels.
@@ -153,27 +141,9 @@ fn refshade_sample_environment(d: vec3<f32>, lod: f32) -> vec3<f32> {
     return refshade_lerp4(refshade_sample_level(lo_index, d), refshade_sample_level(hi_index, d), l - lo).xyz;
 }
 
-// The DFG LUT, bilinear with clamp to edge.
+// The DFG LUT, bilinear with clamp to edge: the grid after the environment's levels.
 fn refshade_sample_lut(uv: vec2<f32>) -> vec2<f32> {
-    let n = frame.lut_size;
-    let edge = f32(n - 1u);
-    let fx = clamp(uv.x * f32(n) - 0.5, 0.0, edge);
-    let fy = clamp(uv.y * f32(n) - 0.5, 0.0, edge);
-    let x0 = floor(fx);
-    let y0 = floor(fy);
-    let tx = fx - x0;
-    let ty = fy - y0;
-    let xi = u32(x0);
-    let yi = u32(y0);
-    let x1 = min(xi + 1u, n - 1u);
-    let y1 = min(yi + 1u, n - 1u);
-    let a = lut[min(yi, n - 1u) * n + min(xi, n - 1u)];
-    let b = lut[min(yi, n - 1u) * n + x1];
-    let c = lut[y1 * n + min(xi, n - 1u)];
-    let e = lut[y1 * n + x1];
-    let top = a + (b - a) * tx;
-    let bottom = c + (e - c) * tx;
-    return top + (bottom - top) * ty;
+    return refshade_bilinear(frame.first_env_grid + frame.level_count, uv).xy;
 }
 
 // The unit ray direction through the continuous pixel position (px, py).
@@ -220,7 +190,7 @@ fn refshade_map(index: i32, uv: vec2<f32>, neutral: vec4<f32>) -> vec4<f32> {
     if index < 0 {
         return neutral;
     }
-    return refshade_sample_texture(index, uv);
+    return refshade_bilinear(u32(index), uv);
 }
 
 fn refshade_shade_hit(s: Object, x: f32, y: f32, d: vec3<f32>, t: f32) -> vec4<f32> {
@@ -279,8 +249,6 @@ fn refshade_render(@builtin(global_invocation_id) id: vec3<u32>) {
     let d = refshade_ray_direction(x + 0.5, y + 0.5);
     let o = frame.eye;
     let options = frame.options;
-    var color = display_color(refshade_sample_environment(d, 0.0), options.tonemap, options.output);
-    var alpha = 1.0;
     var depth = 1e30;
     var nearest = -1;
     for (var i = 0u; i < frame.object_count; i++) {
@@ -294,9 +262,14 @@ fn refshade_render(@builtin(global_invocation_id) id: vec3<u32>) {
             nearest = i32(i);
         }
     }
+    // The sky only where no opaque sphere covers it.
+    var color: vec3<f32>;
     if nearest >= 0 {
         color = refshade_shade_hit(objects[nearest], x, y, d, depth).xyz;
+    } else {
+        color = display_color(refshade_sample_environment(d, 0.0), options.tonemap, options.output);
     }
+    var alpha = 1.0;
     // The transparent hits in front of the opaque one, in draw order (back to front; the host
     // allows at most REFSHADE_MAX_TRANSPARENT transparent objects), shaded after the search
     // rather than inside it: a call inside the search loop ran for every iteration on

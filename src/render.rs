@@ -557,45 +557,60 @@ fn lerp<T: Real>(a: T, b: T, t: T) -> T {
 }
 
 #[inline]
-fn lerp4<T: Real>(a: [T; 4], b: [T; 4], t: T) -> [T; 4] {
-    [0, 1, 2, 3].map(|c| lerp(a[c], b[c], t))
+fn lerp_n<T: Real, const N: usize>(a: [T; N], b: [T; N], t: T) -> [T; N] {
+    core::array::from_fn(|c| lerp(a[c], b[c], t))
 }
 
-/// Bilinear read of a row-major RGBA grid at continuous texel coordinates (fx, fy) (texel
-/// centres at integers), with x wrapped (`wrap_x`) or clamped, and y clamped or wrapped.
+/// How a grid extends past its edges along one axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Edge {
+    /// Wrap around (textures across and down, environments across).
+    Repeat,
+    /// Clamp to the edge texel (environments at the poles, the LUT).
+    Clamp,
+}
+
+/// Bilinear read of a row-major `width` × `height` grid at `uv` (texel centres at
+/// (i + 0.5) / n), each axis extended by its [`Edge`]; `fetch` returns texel `y · width + x`.
+/// The one reader of textures, environment levels and the LUT, as `refshade_bilinear` is on
+/// the GPU.
 #[inline]
-fn bilinear<T: Real>(
-    texels: &[[f32; 4]],
+fn bilinear<T: Real, const N: usize>(
+    fetch: impl Fn(usize) -> [f32; N],
     width: usize,
     height: usize,
-    fx: T,
-    fy: T,
-    wrap_y: bool,
-) -> [T; 4] {
-    let (x0, y0) = (fx.floor(), fy.floor());
-    let (tx, ty) = (fx - x0, fy - y0);
-    let (w, h) = (width as i64, height as i64);
-    let (xi, yi) = (x0.to_f64() as i64, y0.to_f64() as i64);
-    let col = |x: i64| x.rem_euclid(w) as usize;
-    let row = |y: i64| {
-        if wrap_y {
-            y.rem_euclid(h) as usize
-        } else {
-            y.clamp(0, h - 1) as usize
+    uv: T::Vec2,
+    edges: [Edge; 2],
+) -> [T; N] {
+    let coordinate = |u: T, n: usize, edge: Edge| {
+        let f = u * T::from_u32(n as u32) - T::lit(0.5);
+        match edge {
+            Edge::Repeat => f,
+            Edge::Clamp => f.clamp_to(T::ZERO, T::from_u32(n as u32 - 1)),
         }
     };
-    let tap = |x: i64, y: i64| texels[row(y) * width + col(x)].map(|c| T::lit(f64::from(c)));
-    let top = lerp4(tap(xi, yi), tap(xi + 1, yi), tx);
-    let bottom = lerp4(tap(xi, yi + 1), tap(xi + 1, yi + 1), tx);
-    lerp4(top, bottom, ty)
+    let fx = coordinate(uv.x(), width, edges[0]);
+    let fy = coordinate(uv.y(), height, edges[1]);
+    let (x0, y0) = (fx.floor(), fy.floor());
+    let (tx, ty) = (fx - x0, fy - y0);
+    let (xi, yi) = (x0.to_f64() as i64, y0.to_f64() as i64);
+    let index = |i: i64, n: usize, edge: Edge| match edge {
+        Edge::Repeat => i.rem_euclid(n as i64) as usize,
+        Edge::Clamp => i.clamp(0, n as i64 - 1) as usize,
+    };
+    let tap = |x: i64, y: i64| {
+        fetch(index(y, height, edges[1]) * width + index(x, width, edges[0]))
+            .map(|c| T::lit(f64::from(c)))
+    };
+    let top = lerp_n(tap(xi, yi), tap(xi + 1, yi), tx);
+    let bottom = lerp_n(tap(xi, yi + 1), tap(xi + 1, yi + 1), tx);
+    lerp_n(top, bottom, ty)
 }
 
 /// A texture read with repeat in both directions.
 #[inline]
 fn sample_texture<T: Real>(t: &Texture, uv: T::Vec2) -> [T; 4] {
-    let fx = uv.x() * T::from_u32(t.width as u32) - T::lit(0.5);
-    let fy = uv.y() * T::from_u32(t.height as u32) - T::lit(0.5);
-    bilinear(&t.texels, t.width, t.height, fx, fy, true)
+    bilinear(|i| t.texels[i], t.width, t.height, uv, [Edge::Repeat; 2])
 }
 
 /// atan(a) for a ∈ [0, 1], |error| ≤ 2e-8 [Abramowitz and Stegun 1964, 4.4.49]. Written out
@@ -667,12 +682,13 @@ fn equirect_uv<T: Real>(d: T::Vec3) -> T::Vec2 {
 #[inline]
 fn sample_level<T: Real>(env: &Environment, level: usize, d: T::Vec3) -> [T; 4] {
     let l = env.levels[level];
-    let uv = equirect_uv::<T>(d);
-    let fx = uv.x() * T::from_u32(l.width as u32) - T::lit(0.5);
-    let fy = (uv.y() * T::from_u32(l.height as u32) - T::lit(0.5))
-        .clamp_to(T::ZERO, T::from_u32(l.height as u32 - 1));
-    let texels = &env.texels[l.offset..l.offset + l.width * l.height];
-    bilinear(texels, l.width, l.height, fx, fy, false)
+    bilinear(
+        |i| env.texels[l.offset + i],
+        l.width,
+        l.height,
+        equirect_uv::<T>(d),
+        [Edge::Repeat, Edge::Clamp],
+    )
 }
 
 /// The environment towards `d` at a fractional level, linear between the two levels.
@@ -683,7 +699,7 @@ fn sample_environment<T: Real>(env: &Environment, d: T::Vec3, lod: T) -> T::Vec3
     let lo = lod.floor();
     let lo_index = (lo.to_f64() as usize).min(top);
     let hi_index = (lo_index + 1).min(top);
-    let c = lerp4(
+    let c = lerp_n(
         sample_level(env, lo_index, d),
         sample_level(env, hi_index, d),
         lod - lo,
@@ -694,22 +710,8 @@ fn sample_environment<T: Real>(env: &Environment, d: T::Vec3, lod: T) -> T::Vec3
 /// The LUT's (scale, bias) at `uv`, bilinear with clamp to edge.
 #[inline]
 fn sample_lut<T: Real>(env: &Environment, uv: T::Vec2) -> T::Vec2 {
-    let n = T::from_u32(env.lut_size as u32);
-    let edge = T::from_u32(env.lut_size as u32 - 1);
-    let fx = (uv.x() * n - T::lit(0.5)).clamp_to(T::ZERO, edge);
-    let fy = (uv.y() * n - T::lit(0.5)).clamp_to(T::ZERO, edge);
-    let (x0, y0) = (fx.floor(), fy.floor());
-    let (tx, ty) = (fx - x0, fy - y0);
-    let size = env.lut_size;
-    let (xi, yi) = (x0.to_f64() as usize, y0.to_f64() as usize);
-    let tap = |x: usize, y: usize| {
-        let t = env.lut[y.min(size - 1) * size + x.min(size - 1)];
-        [T::lit(f64::from(t[0])), T::lit(f64::from(t[1]))]
-    };
-    let mix2 = |a: [T; 2], b: [T; 2], t: T| [lerp(a[0], b[0], t), lerp(a[1], b[1], t)];
-    let top = mix2(tap(xi, yi), tap(xi + 1, yi), tx);
-    let bottom = mix2(tap(xi, yi + 1), tap(xi + 1, yi + 1), tx);
-    let c = mix2(top, bottom, ty);
+    let n = env.lut_size;
+    let c = bilinear(|i| env.lut[i], n, n, uv, [Edge::Clamp; 2]);
     T::Vec2::new(c[0], c[1])
 }
 
@@ -890,14 +892,7 @@ fn pixel<T: Real>(p: &Prepared<T>, x: usize, y: usize) -> [T; 4] {
     let half = T::lit(0.5);
     let d = ray_direction::<T>(&p.view, xf + half, yf + half);
     let o = v3::<T>(p.view.eye);
-    let options = &p.scene.options;
-    let sky = display_color::<T>(
-        sample_environment::<T>(p.env, d, T::ZERO),
-        options.tonemap,
-        options.output,
-    );
-    let mut color = sky;
-    let mut alpha = T::ONE;
+    let hit = |s: &Sphere| intersect::<T>(o, d, v3::<T>(s.center), T::lit(f64::from(s.radius)));
     let mut depth = T::lit(1e30);
     let mut nearest = None;
     for &i in &p.order {
@@ -905,28 +900,33 @@ fn pixel<T: Real>(p: &Prepared<T>, x: usize, y: usize) -> [T; 4] {
         if s.transparent {
             continue;
         }
-        if let Some(t) = intersect::<T>(o, d, v3::<T>(s.center), T::lit(f64::from(s.radius))) {
-            if t < depth {
-                depth = t;
-                nearest = Some(i);
-            }
+        if let Some(t) = hit(s).filter(|t| *t < depth) {
+            depth = t;
+            nearest = Some(i);
         }
     }
-    if let Some(i) = nearest {
-        let c = shade_hit(p, &p.scene.spheres[i], xf, yf, d, depth);
-        color = T::Vec3::new(c[0], c[1], c[2]);
-    }
+    // The sky only where no opaque sphere covers it.
+    let mut color = match nearest {
+        Some(i) => {
+            let c = shade_hit(p, &p.scene.spheres[i], xf, yf, d, depth);
+            T::Vec3::new(c[0], c[1], c[2])
+        }
+        None => {
+            let options = &p.scene.options;
+            let sky = sample_environment::<T>(p.env, d, T::ZERO);
+            display_color::<T>(sky, options.tonemap, options.output)
+        }
+    };
+    let mut alpha = T::ONE;
     for &i in &p.order {
         let s = &p.scene.spheres[i];
         if !s.transparent {
             continue;
         }
-        if let Some(t) = intersect::<T>(o, d, v3::<T>(s.center), T::lit(f64::from(s.radius))) {
-            if t < depth {
-                let c = shade_hit(p, s, xf, yf, d, t);
-                color = blend_over::<T>(T::Vec3::new(c[0], c[1], c[2]), c[3], color);
-                alpha = blend_over_alpha(c[3], alpha);
-            }
+        if let Some(t) = hit(s).filter(|t| *t < depth) {
+            let c = shade_hit(p, s, xf, yf, d, t);
+            color = blend_over::<T>(T::Vec3::new(c[0], c[1], c[2]), c[3], color);
+            alpha = blend_over_alpha(c[3], alpha);
         }
     }
     [color.x(), color.y(), color.z(), alpha]

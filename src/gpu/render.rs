@@ -45,7 +45,7 @@ fn frame_words(scene: &Scene, env: &Environment, view: &View) -> Words {
     w.v3(view.right).u(scene.spheres.len() as u32);
     w.v3(view.up).u(env.levels.len() as u32);
     w.u(o.transfer).u(o.multiscatter).u(o.tonemap).u(o.output);
-    w.u(env.lut_size as u32).u(scene.green).u(0).u(0);
+    w.u(scene.textures.len() as u32).u(scene.green).u(0).u(0);
     for c in env.sh9 {
         w.v3(c).f(0.0);
     }
@@ -95,22 +95,38 @@ fn object_words(scene: &Scene) -> Words {
     w
 }
 
-/// Texels and (offset, width, height, 0) of each grid, concatenated.
-fn grids<'a>(grids: impl Iterator<Item = (usize, usize, &'a [[f32; 4]])>) -> (Words, Words) {
+/// Edge bits of render.wgsl's `grids`: the axis clamps to the edge (else it repeats).
+const CLAMP_X: u32 = 1;
+const CLAMP_Y: u32 = 2;
+
+/// Every grid the kernel reads, in render.wgsl's order (the textures, the environment's
+/// levels, the LUT): their texels concatenated, and (offset, width, height, edges) of each.
+fn grids(scene: &Scene, env: &Environment) -> (Words, Words) {
     let (mut texels, mut info) = (Words::default(), Words::default());
-    let mut offset = 0u32;
-    for (width, height, data) in grids {
-        info.u(offset).u(width as u32).u(height as u32).u(0);
-        for t in data {
-            texels.v4(*t);
-        }
-        offset += data.len() as u32;
+    let mut add =
+        |width: usize, height: usize, edges: u32, data: &mut dyn Iterator<Item = [f32; 4]>| {
+            info.u((texels.0.len() / 4) as u32)
+                .u(width as u32)
+                .u(height as u32)
+                .u(edges);
+            for t in data {
+                texels.v4(t);
+            }
+        };
+    for t in &scene.textures {
+        add(t.width, t.height, 0, &mut t.texels.iter().copied());
     }
-    // A binding holds at least one element.
-    if texels.0.is_empty() {
-        texels.v4([0.0; 4]);
-        info.u(0).u(1).u(1).u(0);
+    for l in &env.levels {
+        let level = &env.texels[l.offset..l.offset + l.width * l.height];
+        add(l.width, l.height, CLAMP_Y, &mut level.iter().copied());
     }
+    let n = env.lut_size;
+    add(
+        n,
+        n,
+        CLAMP_X | CLAMP_Y,
+        &mut env.lut.iter().map(|t| [t[0], t[1], 0.0, 0.0]),
+    );
     (texels, info)
 }
 
@@ -169,26 +185,10 @@ impl Gpu {
         let frame = uniform("refshade frame", &frame_words(scene, env, &view));
         let lights = uniform("refshade lights", &light_words(&scene.lights));
         let objects = self.storage("refshade objects", object_words(scene).bytes());
-        let (tex, tex_info) = grids(
-            scene
-                .textures
-                .iter()
-                .map(|t| (t.width, t.height, t.texels.as_slice())),
-        );
-        let (env_texels, env_info) = grids(env.levels.iter().map(|l| {
-            (
-                l.width,
-                l.height,
-                &env.texels[l.offset..l.offset + l.width * l.height],
-            )
-        }));
-        let lut: Vec<f32> = env.lut.iter().flatten().copied().collect();
+        let (texels, grid_info) = grids(scene, env);
         let buffers = [
-            self.storage("refshade texels", tex.bytes()),
-            self.storage("refshade texture info", tex_info.bytes()),
-            self.storage("refshade env", env_texels.bytes()),
-            self.storage("refshade env info", env_info.bytes()),
-            self.storage("refshade lut", bytemuck::cast_slice(&lut)),
+            self.storage("refshade texels", texels.bytes()),
+            self.storage("refshade grids", grid_info.bytes()),
         ];
         let size = (width * height * 16) as u64;
         let (output, staging) = self.output_buffers(size);
@@ -213,7 +213,7 @@ impl Gpu {
             });
         }
         entries.push(wgpu::BindGroupEntry {
-            binding: 8,
+            binding: 5,
             resource: output.as_entire_binding(),
         });
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
