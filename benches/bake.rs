@@ -48,7 +48,7 @@ fn main() {
         peak / 1e9,
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    for model in DfgModel::ALL {
+    for &model in DfgModel::ALL {
         let start = Instant::now();
         let lut = DfgLut::bake(model, 128, LUT_DEFAULT_SAMPLES, &|_| {}).unwrap();
         let seconds = start.elapsed().as_secs_f64();

@@ -7,6 +7,7 @@
 //! premultiplied colour. Alpha is clamped to `[0, 1]`, colours to `[0, RADIANCE_CAP]` (HDR
 //! targets blend too); NaN becomes 0.
 
+use crate::catalogue::declare::catalogue;
 use crate::real::{Real, Vector3};
 
 #[inline]
@@ -14,27 +15,57 @@ fn color<T: Real>(c: T::Vec3) -> T::Vec3 {
     c.map(|x| x.clamp_to(T::ZERO, T::lit(crate::ibl::RADIANCE_CAP)))
 }
 
-/// Straight-alpha over, src · a + dst · (1 − a): the blend state
-/// `color: SrcAlpha, OneMinusSrcAlpha, Add`.
-#[inline]
-pub fn blend_over<T: Real>(src: T::Vec3, src_alpha: T, dst: T::Vec3) -> T::Vec3 {
-    let a = src_alpha.saturate();
-    color::<T>(src) * a + color::<T>(dst) * (T::ONE - a)
-}
+catalogue! {
+    module: Blend;
 
-/// Premultiplied over, src + dst · (1 − a): the blend state `color: One, OneMinusSrcAlpha,
-/// Add`, with `src` already multiplied by its alpha.
-#[inline]
-pub fn blend_premultiplied<T: Real>(src: T::Vec3, src_alpha: T, dst: T::Vec3) -> T::Vec3 {
-    color::<T>(src) + color::<T>(dst) * (T::ONE - src_alpha.saturate())
-}
+    /// Straight-alpha over, src · a + dst · (1 − a): the blend state
+    /// `color: SrcAlpha, OneMinusSrcAlpha, Add`.
+    #[entry(
+        formula = "src a + dst (1 − a)  (SrcAlpha, OneMinusSrcAlpha)",
+        source = "Porter and Duff 1984",
+        tolerance = Tolerance::new(4.0, 1e-7),
+    )]
+    #[inline]
+    pub fn blend_over<T: Real>(
+        #[Reflectance] src: T::Vec3,
+        #[Reflectance] src_alpha: T,
+        #[Reflectance] dst: T::Vec3,
+    ) -> T::Vec3 {
+        let a = src_alpha.saturate();
+        color::<T>(src) * a + color::<T>(dst) * (T::ONE - a)
+    }
 
-/// The destination alpha after over, a + d · (1 − a): the blend state
-/// `alpha: One, OneMinusSrcAlpha, Add` (the same for straight and premultiplied colour).
-#[inline]
-pub fn blend_over_alpha<T: Real>(src_alpha: T, dst_alpha: T) -> T {
-    let a = src_alpha.saturate();
-    a + dst_alpha.saturate() * (T::ONE - a)
+    /// Premultiplied over, src + dst · (1 − a): the blend state `color: One, OneMinusSrcAlpha,
+    /// Add`, with `src` already multiplied by its alpha.
+    #[entry(
+        formula = "src + dst (1 − a)  (One, OneMinusSrcAlpha)",
+        source = "Porter and Duff 1984",
+        tolerance = Tolerance::new(4.0, 1e-7),
+    )]
+    #[inline]
+    pub fn blend_premultiplied<T: Real>(
+        #[Reflectance] src: T::Vec3,
+        #[Reflectance] src_alpha: T,
+        #[Reflectance] dst: T::Vec3,
+    ) -> T::Vec3 {
+        color::<T>(src) + color::<T>(dst) * (T::ONE - src_alpha.saturate())
+    }
+
+    /// The destination alpha after over, a + d · (1 − a): the blend state
+    /// `alpha: One, OneMinusSrcAlpha, Add` (the same for straight and premultiplied colour).
+    #[entry(
+        formula = "a + d (1 − a)  (alpha: One, OneMinusSrcAlpha)",
+        source = "Porter and Duff 1984",
+        tolerance = Tolerance::new(4.0, 1e-7),
+    )]
+    #[inline]
+    pub fn blend_over_alpha<T: Real>(
+        #[Reflectance] src_alpha: T,
+        #[Reflectance] dst_alpha: T,
+    ) -> T {
+        let a = src_alpha.saturate();
+        a + dst_alpha.saturate() * (T::ONE - a)
+    }
 }
 
 /// One object to draw: its distance to the camera and whether it blends.

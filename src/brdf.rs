@@ -6,6 +6,7 @@
 //! perceptual r. The raw terms are the exact formulas inside their domain; outside it each
 //! clamps as its documentation says, so that every finite input gives a finite result.
 
+use crate::catalogue::declare::catalogue;
 use crate::real::{Alpha, Real, Roughness, Vector3};
 
 /// The smallest α the GGX terms use (that of roughness 1e-4). Below it D(1) = 1/(π α²)
@@ -37,231 +38,344 @@ fn one_minus_pow5_complement<T: Real>(c: T) -> T {
     c * (T::ONE + y * (T::ONE + y * (T::ONE + y * (T::ONE + y))))
 }
 
-/// GGX / Trowbridge-Reitz normal distribution [Trowbridge-Reitz 1975; Walter et al. 2007].
-///
-/// D = α² / (π ((n·h)² (α² − 1) + 1)²), evaluated with 1 − (n·h)² = (1 − n·h)(1 + n·h) so that
-/// the highlight's peak (n·h → 1) keeps full precision. n·h is clamped to `[0, 1]`, α to
-/// `[ALPHA_FLOOR, 1]`.
-#[inline]
-pub fn d_ggx<T: Real>(n_dot_h: T, alpha: Alpha<T>) -> T {
-    let x = n_dot_h.saturate();
-    let a2 = {
-        let a = alpha.0.clamp_to(T::lit(ALPHA_FLOOR), T::ONE);
-        a * a
-    };
-    // (n·h)²(α² − 1) + 1 = (1 − (n·h)²) + (n·h)² α², a sum of non-negative terms.
-    let denom = (T::ONE - x) * (T::ONE + x) + x * x * a2;
-    a2 / (T::PI * denom * denom)
-}
+catalogue! {
+    module: Brdf;
 
-/// Schlick's approximation of the Smith masking term for GGX [Schlick 1994; Karis 2013].
-///
-/// G1 = x / (x (1 − k) + k), with x = n·x clamped to `[0, 1]` and k to `[0, 1]`. Returns 0
-/// where the denominator vanishes (x = k = 0), the limit along x → 0.
-#[inline]
-pub fn g1_schlick_ggx<T: Real>(n_dot_x: T, k: T) -> T {
-    let x = n_dot_x.saturate();
-    let k = k.saturate();
-    let denom = x * (T::ONE - k) + k;
-    if denom > T::ZERO {
-        x / denom
-    } else {
-        T::ZERO
+    /// GGX / Trowbridge-Reitz normal distribution [Trowbridge-Reitz 1975; Walter et al. 2007].
+    ///
+    /// D = α² / (π ((n·h)² (α² − 1) + 1)²), evaluated with 1 − (n·h)² = (1 − n·h)(1 + n·h) so that
+    /// the highlight's peak (n·h → 1) keeps full precision. n·h is clamped to `[0, 1]`, α to
+    /// `[ALPHA_FLOOR, 1]`.
+    #[entry(
+        formula = "α² / (π ((n·h)² (α² − 1) + 1)²)",
+        source = "Trowbridge-Reitz 1975; Walter et al. 2007",
+        tolerance = Tolerance::ulp(8.0),
+    )]
+    #[inline]
+    pub fn d_ggx<T: Real>(
+        #[Cosine] n_dot_h: T,
+        #[Alpha] alpha: Alpha<T>,
+    ) -> T {
+        let x = n_dot_h.saturate();
+        let a2 = {
+            let a = alpha.0.clamp_to(T::lit(ALPHA_FLOOR), T::ONE);
+            a * a
+        };
+        // (n·h)²(α² − 1) + 1 = (1 − (n·h)²) + (n·h)² α², a sum of non-negative terms.
+        let denom = (T::ONE - x) * (T::ONE + x) + x * x * a2;
+        a2 / (T::PI * denom * denom)
     }
-}
 
-/// Separable Smith-Schlick-GGX geometry term G = G1(n·v) G1(n·l) [Schlick 1994; Karis 2013].
-///
-/// Clamps as [`g1_schlick_ggx`].
-#[inline]
-pub fn g_smith_schlick_ggx<T: Real>(n_dot_v: T, n_dot_l: T, k: T) -> T {
-    g1_schlick_ggx(n_dot_v, k) * g1_schlick_ggx(n_dot_l, k)
-}
+    /// Schlick's approximation of the Smith masking term for GGX [Schlick 1994; Karis 2013].
+    ///
+    /// G1 = x / (x (1 − k) + k), with x = n·x clamped to `[0, 1]` and k to `[0, 1]`. Returns 0
+    /// where the denominator vanishes (x = k = 0), the limit along x → 0.
+    #[entry(
+        formula = "x / (x (1 − k) + k)",
+        source = "Schlick 1994; Karis 2013",
+        tolerance = Tolerance::ulp(3.0),
+    )]
+    #[inline]
+    pub fn g1_schlick_ggx<T: Real>(
+        #[Cosine] n_dot_x: T,
+        #[SchlickK] k: T,
+    ) -> T {
+        let x = n_dot_x.saturate();
+        let k = k.saturate();
+        let denom = x * (T::ONE - k) + k;
+        if denom > T::ZERO {
+            x / denom
+        } else {
+            T::ZERO
+        }
+    }
 
-/// Schlick k for analytic lights, k = (r + 1)² / 8 [Karis 2013]. r is clamped to `[0, 1]`.
-#[inline]
-pub fn k_direct<T: Real>(roughness: Roughness<T>) -> T {
-    let r1 = roughness.0.saturate() + T::ONE;
-    r1 * r1 / T::lit(8.0)
-}
+    /// Separable Smith-Schlick-GGX geometry term G = G1(n·v) G1(n·l) [Schlick 1994; Karis 2013].
+    ///
+    /// Clamps as [`g1_schlick_ggx`].
+    #[entry(
+        formula = "g1(n·v) · g1(n·l)",
+        source = "Schlick 1994; Karis 2013",
+        tolerance = Tolerance::ulp(8.0),
+    )]
+    #[inline]
+    pub fn g_smith_schlick_ggx<T: Real>(
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[SchlickK] k: T,
+    ) -> T {
+        g1_schlick_ggx(n_dot_v, k) * g1_schlick_ggx(n_dot_l, k)
+    }
 
-/// Schlick k for image-based lighting, k = r² / 2 = α / 2 [Karis 2013]. r is clamped to `[0, 1]`.
-#[inline]
-pub fn k_ibl<T: Real>(roughness: Roughness<T>) -> T {
-    let r = roughness.0.saturate();
-    r * r / T::lit(2.0)
-}
+    /// Schlick k for analytic lights, k = (r + 1)² / 8 [Karis 2013]. r is clamped to `[0, 1]`.
+    #[entry(
+        formula = "(r + 1)² / 8",
+        source = "Karis 2013",
+        tolerance = Tolerance::ulp(3.0),
+    )]
+    #[inline]
+    pub fn k_direct<T: Real>(
+        #[Roughness] roughness: Roughness<T>,
+    ) -> T {
+        let r1 = roughness.0.saturate() + T::ONE;
+        r1 * r1 / T::lit(8.0)
+    }
 
-/// Smith Λ for GGX, Λ = (−1 + √(1 + α² (1 − x²) / x²)) / 2 [Heitz 2014].
-///
-/// Evaluated as t / (2 (1 + √(1 + t))) with t = α² (1 − x)(1 + x) / x², which avoids the
-/// cancellation of −1 + √(1 + t) for small t. x = n·x is clamped to `[COSINE_FLOOR, 1]`
-/// (Λ(0) = +∞), α to `[0, 1]`.
-#[inline]
-pub fn lambda_ggx<T: Real>(n_dot_x: T, alpha: Alpha<T>) -> T {
-    let x = n_dot_x.clamp_to(T::lit(COSINE_FLOOR), T::ONE);
-    let a = alpha.0.saturate();
-    let t = a * a * ((T::ONE - x) * (T::ONE + x)) / (x * x);
-    t / (T::lit(2.0) * (T::ONE + (T::ONE + t).sqrt()))
-}
+    /// Schlick k for image-based lighting, k = r² / 2 = α / 2 [Karis 2013]. r is clamped to `[0, 1]`.
+    #[entry(
+        formula = "r² / 2",
+        source = "Karis 2013",
+        tolerance = Tolerance::ulp(1.0),
+    )]
+    #[inline]
+    pub fn k_ibl<T: Real>(
+        #[Roughness] roughness: Roughness<T>,
+    ) -> T {
+        let r = roughness.0.saturate();
+        r * r / T::lit(2.0)
+    }
 
-/// Height-correlated Smith masking-shadowing G2 = 1 / (1 + Λ(n·v) + Λ(n·l)) [Heitz 2014].
-///
-/// Clamps as [`lambda_ggx`].
-#[inline]
-pub fn g_smith_ggx_correlated<T: Real>(n_dot_v: T, n_dot_l: T, alpha: Alpha<T>) -> T {
-    T::ONE / (T::ONE + lambda_ggx(n_dot_v, alpha) + lambda_ggx(n_dot_l, alpha))
-}
-
-/// Height-correlated Smith visibility V = G2 / (4 n·v n·l) for GGX [Heitz 2014; Filament].
-///
-/// V = 0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²)). Both cosines are
-/// clamped to `[COSINE_FLOOR, 1]` (V → +∞ as both reach 0), α to `[0, 1]`.
-#[inline]
-pub fn v_smith_ggx_correlated<T: Real>(n_dot_v: T, n_dot_l: T, alpha: Alpha<T>) -> T {
-    let floor = T::lit(COSINE_FLOOR);
-    let nv = n_dot_v.clamp_to(floor, T::ONE);
-    let nl = n_dot_l.clamp_to(floor, T::ONE);
-    let a2 = {
+    /// Smith Λ for GGX, Λ = (−1 + √(1 + α² (1 − x²) / x²)) / 2 [Heitz 2014].
+    ///
+    /// Evaluated as t / (2 (1 + √(1 + t))) with t = α² (1 − x)(1 + x) / x², which avoids the
+    /// cancellation of −1 + √(1 + t) for small t. x = n·x is clamped to `[COSINE_FLOOR, 1]`
+    /// (Λ(0) = +∞), α to `[0, 1]`.
+    #[entry(
+        formula = "(−1 + √(1 + α² (1 − x²) / x²)) / 2",
+        source = "Heitz 2014",
+        tolerance = Tolerance::ulp(8.0),
+    )]
+    #[inline]
+    pub fn lambda_ggx<T: Real>(
+        #[Cosine] n_dot_x: T,
+        #[Alpha] alpha: Alpha<T>,
+    ) -> T {
+        let x = n_dot_x.clamp_to(T::lit(COSINE_FLOOR), T::ONE);
         let a = alpha.0.saturate();
-        a * a
-    };
-    let one_minus_a2 = T::ONE - a2;
-    let ggx_v = nl * (nv * nv * one_minus_a2 + a2).sqrt();
-    let ggx_l = nv * (nl * nl * one_minus_a2 + a2).sqrt();
-    T::lit(0.5) / (ggx_v + ggx_l)
-}
+        let t = a * a * ((T::ONE - x) * (T::ONE + x)) / (x * x);
+        t / (T::lit(2.0) * (T::ONE + (T::ONE + t).sqrt()))
+    }
 
-/// f0 (1 − F_c) + f90 F_c with F_c = (1 − c)⁵: Schlick's interpolation written as two
-/// non-negative terms, with 1 − F_c from [`one_minus_pow5_complement`], so that neither
-/// f90 < f0 nor grazing c cancels. Equal to f0 + (f90 − f0) F_c.
-#[inline]
-fn schlick_mix<T: Real>(f0: T::Vec3, f90: T::Vec3, c: T) -> T::Vec3 {
-    let c = c.saturate();
-    f0 * one_minus_pow5_complement(c) + f90 * pow5(T::ONE - c)
-}
+    /// Height-correlated Smith masking-shadowing G2 = 1 / (1 + Λ(n·v) + Λ(n·l)) [Heitz 2014].
+    ///
+    /// Clamps as [`lambda_ggx`].
+    #[entry(
+        formula = "1 / (1 + Λ(n·v) + Λ(n·l))",
+        source = "Heitz 2014",
+        tolerance = Tolerance::ulp(8.0),
+    )]
+    #[inline]
+    pub fn g_smith_ggx_correlated<T: Real>(
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[Alpha] alpha: Alpha<T>,
+    ) -> T {
+        T::ONE / (T::ONE + lambda_ggx(n_dot_v, alpha) + lambda_ggx(n_dot_l, alpha))
+    }
 
-/// Schlick's Fresnel F = f0 + (1 − f0)(1 − c)⁵ with c = v·h [Schlick 1994].
-///
-/// c and each component of f0 are clamped to `[0, 1]`.
-#[inline]
-pub fn fresnel_schlick<T: Real>(f0: T::Vec3, v_dot_h: T) -> T::Vec3 {
-    fresnel_schlick_f90(f0, T::ONE, v_dot_h)
-}
+    /// Height-correlated Smith visibility V = G2 / (4 n·v n·l) for GGX [Heitz 2014; Filament].
+    ///
+    /// V = 0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²)). Both cosines are
+    /// clamped to `[COSINE_FLOOR, 1]` (V → +∞ as both reach 0), α to `[0, 1]`.
+    #[entry(
+        formula = "0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²))",
+        source = "Heitz 2014; Filament",
+        tolerance = Tolerance::ulp(6.0),
+    )]
+    #[inline]
+    pub fn v_smith_ggx_correlated<T: Real>(
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[Alpha] alpha: Alpha<T>,
+    ) -> T {
+        let floor = T::lit(COSINE_FLOOR);
+        let nv = n_dot_v.clamp_to(floor, T::ONE);
+        let nl = n_dot_l.clamp_to(floor, T::ONE);
+        let a2 = {
+            let a = alpha.0.saturate();
+            a * a
+        };
+        let one_minus_a2 = T::ONE - a2;
+        let ggx_v = nl * (nv * nv * one_minus_a2 + a2).sqrt();
+        let ggx_l = nv * (nl * nl * one_minus_a2 + a2).sqrt();
+        T::lit(0.5) / (ggx_v + ggx_l)
+    }
 
-/// Schlick's Fresnel with a chosen grazing reflectance, F = f0 + (f90 − f0)(1 − c)⁵
-/// [Schlick 1994].
-///
-/// c, f90 and each component of f0 are clamped to `[0, 1]`.
-#[inline]
-pub fn fresnel_schlick_f90<T: Real>(f0: T::Vec3, f90: T, v_dot_h: T) -> T::Vec3 {
-    schlick_mix::<T>(f0.saturate(), T::Vec3::splat(f90.saturate()), v_dot_h)
-}
+    /// f0 (1 − F_c) + f90 F_c with F_c = (1 − c)⁵: Schlick's interpolation written as two
+    /// non-negative terms, with 1 − F_c from [`one_minus_pow5_complement`], so that neither
+    /// f90 < f0 nor grazing c cancels. Equal to f0 + (f90 − f0) F_c.
+    #[inline]
+    fn schlick_mix<T: Real>(f0: T::Vec3, f90: T::Vec3, c: T) -> T::Vec3 {
+        let c = c.saturate();
+        f0 * one_minus_pow5_complement(c) + f90 * pow5(T::ONE - c)
+    }
 
-/// Roughness-aware Fresnel for ambient and image-based light,
-/// F = f0 + (max(1 − r, f0) − f0)(1 − n·v)⁵ [Lagarde, after Karis 2013].
-///
-/// Not reciprocal, by design: it stands for the average over the lobe seen from v. n·v, r
-/// and each component of f0 are clamped to `[0, 1]`.
-#[inline]
-pub fn fresnel_schlick_roughness<T: Real>(
-    f0: T::Vec3,
-    n_dot_v: T,
-    roughness: Roughness<T>,
-) -> T::Vec3 {
-    let f0 = f0.saturate();
-    let grazing = T::ONE - roughness.0.saturate();
-    schlick_mix::<T>(f0, f0.map(|c| c.max(grazing)), n_dot_v)
-}
+    /// Schlick's Fresnel F = f0 + (1 − f0)(1 − c)⁵ with c = v·h [Schlick 1994].
+    ///
+    /// c and each component of f0 are clamped to `[0, 1]`.
+    #[entry(
+        formula = "f0 + (1 − f0) (1 − v·h)⁵",
+        source = "Schlick 1994",
+        tolerance = Tolerance::ulp(10.0),
+    )]
+    #[inline]
+    pub fn fresnel_schlick<T: Real>(
+        #[Reflectance] f0: T::Vec3,
+        #[Cosine] v_dot_h: T,
+    ) -> T::Vec3 {
+        fresnel_schlick_f90(f0, T::ONE, v_dot_h)
+    }
 
-/// Lambertian diffuse, albedo / π [Lambert 1760].
-///
-/// Unclamped: finite for finite albedo.
-#[inline]
-pub fn diffuse_lambert<T: Real>(albedo: T::Vec3) -> T::Vec3 {
-    albedo * T::FRAC_1_PI
-}
+    /// Schlick's Fresnel with a chosen grazing reflectance, F = f0 + (f90 − f0)(1 − c)⁵
+    /// [Schlick 1994].
+    ///
+    /// c, f90 and each component of f0 are clamped to `[0, 1]`.
+    #[entry(
+        formula = "f0 + (f90 − f0) (1 − v·h)⁵",
+        source = "Schlick 1994",
+        tolerance = Tolerance::ulp(10.0),
+    )]
+    #[inline]
+    pub fn fresnel_schlick_f90<T: Real>(
+        #[Reflectance] f0: T::Vec3,
+        #[Reflectance] f90: T,
+        #[Cosine] v_dot_h: T,
+    ) -> T::Vec3 {
+        schlick_mix::<T>(f0.saturate(), T::Vec3::splat(f90.saturate()), v_dot_h)
+    }
 
-/// Disney diffuse, albedo/π · S(n·l) S(n·v) with S(x) = 1 + (f90 − 1)(1 − x)⁵ and
-/// f90 = 0.5 + 2 r (l·h)² [Burley 2012].
-///
-/// The cosines and r are clamped to `[0, 1]`; albedo is not clamped.
-#[inline]
-pub fn diffuse_burley<T: Real>(
-    albedo: T::Vec3,
-    n_dot_v: T,
-    n_dot_l: T,
-    l_dot_h: T,
-    roughness: Roughness<T>,
-) -> T::Vec3 {
-    let lh = l_dot_h.saturate();
-    let f90 = T::lit(0.5) + T::lit(2.0) * roughness.0.saturate() * lh * lh;
-    let scatter = |x: T| T::ONE + (f90 - T::ONE) * pow5(T::ONE - x.saturate());
-    albedo * (scatter(n_dot_l) * scatter(n_dot_v) * T::FRAC_1_PI)
-}
+    /// Roughness-aware Fresnel for ambient and image-based light,
+    /// F = f0 + (max(1 − r, f0) − f0)(1 − n·v)⁵ [Lagarde, after Karis 2013].
+    ///
+    /// Not reciprocal, by design: it stands for the average over the lobe seen from v. n·v, r
+    /// and each component of f0 are clamped to `[0, 1]`.
+    #[entry(
+        formula = "f0 + (max(1 − r, f0) − f0) (1 − n·v)⁵",
+        source = "Lagarde 2011, after Karis 2013; not reciprocal, by design",
+        tolerance = Tolerance::ulp(10.0),
+    )]
+    #[inline]
+    pub fn fresnel_schlick_roughness<T: Real>(
+        #[Reflectance] f0: T::Vec3,
+        #[Cosine] n_dot_v: T,
+        #[Roughness] roughness: Roughness<T>,
+    ) -> T::Vec3 {
+        let f0 = f0.saturate();
+        let grazing = T::ONE - roughness.0.saturate();
+        schlick_mix::<T>(f0, f0.map(|c| c.max(grazing)), n_dot_v)
+    }
 
-/// D · G / (4 n·v n·l) of the seed renderer's specular lobe, with the shade-level clamps:
-/// r to `[MIN_SHADE_ROUGHNESS, 1]`, n·v to `[MIN_SHADE_N_DOT_V, 1]`, n·l and n·h to `[0, 1]`.
-///
-/// G / (4 n·v n·l) is computed as 1 / (4 (n·v (1 − k) + k)(n·l (1 − k) + k)), which equals
-/// it for n·l > 0 and stays finite (its limit) at n·l = 0.
-#[inline]
-fn cook_torrance_dv<T: Real>(n_dot_v: T, n_dot_l: T, n_dot_h: T, roughness: Roughness<T>) -> T {
-    let r = Roughness(roughness.0.clamp_to(T::lit(MIN_SHADE_ROUGHNESS), T::ONE));
-    let nv = n_dot_v.clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
-    let nl = n_dot_l.saturate();
-    let k = k_direct(r);
-    let one_minus_k = T::ONE - k;
-    let vis = T::ONE / (T::lit(4.0) * (nv * one_minus_k + k) * (nl * one_minus_k + k));
-    d_ggx(n_dot_h, r.alpha()) * vis
-}
+    /// Lambertian diffuse, albedo / π [Lambert 1760].
+    ///
+    /// Unclamped: finite for finite albedo.
+    #[entry(
+        formula = "albedo / π",
+        source = "Lambert 1760",
+        tolerance = Tolerance::ulp(2.0),
+    )]
+    #[inline]
+    pub fn diffuse_lambert<T: Real>(
+        #[Reflectance] albedo: T::Vec3,
+    ) -> T::Vec3 {
+        albedo * T::FRAC_1_PI
+    }
 
-/// Cook-Torrance specular D(α) · G_SchlickGGX(k_direct) · F / (4 n·v n·l), the model of the
-/// seed renderer [Cook and Torrance 1982; Karis 2013].
-///
-/// Shade-level: r is clamped to `[0.045, 1]`, n·v to `[1e-4, 1]`, the other cosines and f0 to
-/// `[0, 1]`. At n·l = 0 it returns the finite limit of the BRDF, not 0/0.
-#[inline]
-pub fn specular_cook_torrance<T: Real>(
-    f0: T::Vec3,
-    n_dot_v: T,
-    n_dot_l: T,
-    n_dot_h: T,
-    v_dot_h: T,
-    roughness: Roughness<T>,
-) -> T::Vec3 {
-    fresnel_schlick(f0, v_dot_h) * cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness)
-}
+    /// Disney diffuse, albedo/π · S(n·l) S(n·v) with S(x) = 1 + (f90 − 1)(1 − x)⁵ and
+    /// f90 = 0.5 + 2 r (l·h)² [Burley 2012].
+    ///
+    /// The cosines and r are clamped to `[0, 1]`; albedo is not clamped.
+    #[entry(
+        formula = "albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²",
+        source = "Burley 2012",
+        tolerance = Tolerance::ulp(12.0),
+    )]
+    #[inline]
+    pub fn diffuse_burley<T: Real>(
+        #[Reflectance] albedo: T::Vec3,
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[Cosine] l_dot_h: T,
+        #[Roughness] roughness: Roughness<T>,
+    ) -> T::Vec3 {
+        let lh = l_dot_h.saturate();
+        let f90 = T::lit(0.5) + T::lit(2.0) * roughness.0.saturate() * lh * lh;
+        let scatter = |x: T| T::ONE + (f90 - T::ONE) * pow5(T::ONE - x.saturate());
+        albedo * (scatter(n_dot_l) * scatter(n_dot_v) * T::FRAC_1_PI)
+    }
 
-/// The seed renderer's metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
-/// kd = (1 − F)(1 − metallic), f = kd · albedo/π + Cook-Torrance specular [Karis 2013].
-///
-/// Shade-level: albedo and metallic are clamped to `[0, 1]`, and the specular lobe clamps as
-/// [`specular_cook_torrance`].
-#[allow(clippy::too_many_arguments)]
-#[inline]
-pub fn brdf_metallic_roughness<T: Real>(
-    albedo: T::Vec3,
-    metallic: T,
-    roughness: Roughness<T>,
-    n_dot_v: T,
-    n_dot_l: T,
-    n_dot_h: T,
-    v_dot_h: T,
-) -> T::Vec3 {
-    let albedo = albedo.saturate();
-    let metallic = metallic.saturate();
-    let dielectric = T::lit(0.04);
-    // mix(0.04, albedo, metallic) as two non-negative terms: 0.04 + (albedo − 0.04) m would
-    // cancel for dark metals.
-    let f0 = T::Vec3::splat(dielectric * (T::ONE - metallic)) + albedo * metallic;
-    let c = v_dot_h.saturate();
-    let f = fresnel_schlick(f0, c);
-    // kd = (1 − F)(1 − metallic), with 1 − F = (1 − f0)(1 − (1 − c)⁵) and
-    // 1 − f0 = mix(1 − 0.04, 1 − albedo, metallic): products and sums of non-negative terms,
-    // where 1 − F itself would cancel at grazing v·h.
-    let one_minus_f0 = T::Vec3::splat(T::ONE - dielectric) * (T::ONE - metallic)
-        + (T::Vec3::splat(T::ONE) - albedo) * metallic;
-    let kd = one_minus_f0 * (one_minus_pow5_complement(c) * (T::ONE - metallic));
-    kd * diffuse_lambert::<T>(albedo) + f * cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness)
+    /// D · G / (4 n·v n·l) of the seed renderer's specular lobe, with the shade-level clamps:
+    /// r to `[MIN_SHADE_ROUGHNESS, 1]`, n·v to `[MIN_SHADE_N_DOT_V, 1]`, n·l and n·h to `[0, 1]`.
+    ///
+    /// G / (4 n·v n·l) is computed as 1 / (4 (n·v (1 − k) + k)(n·l (1 − k) + k)), which equals
+    /// it for n·l > 0 and stays finite (its limit) at n·l = 0.
+    #[inline]
+    fn cook_torrance_dv<T: Real>(n_dot_v: T, n_dot_l: T, n_dot_h: T, roughness: Roughness<T>) -> T {
+        let r = Roughness(roughness.0.clamp_to(T::lit(MIN_SHADE_ROUGHNESS), T::ONE));
+        let nv = n_dot_v.clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
+        let nl = n_dot_l.saturate();
+        let k = k_direct(r);
+        let one_minus_k = T::ONE - k;
+        let vis = T::ONE / (T::lit(4.0) * (nv * one_minus_k + k) * (nl * one_minus_k + k));
+        d_ggx(n_dot_h, r.alpha()) * vis
+    }
+
+    /// Cook-Torrance specular D(α) · G_SchlickGGX(k_direct) · F / (4 n·v n·l), the model of the
+    /// seed renderer [Cook and Torrance 1982; Karis 2013].
+    ///
+    /// Shade-level: r is clamped to `[0.045, 1]`, n·v to `[1e-4, 1]`, the other cosines and f0 to
+    /// `[0, 1]`. At n·l = 0 it returns the finite limit of the BRDF, not 0/0.
+    #[entry(
+        formula = "D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)",
+        source = "Cook and Torrance 1982; Karis 2013 (the seed renderer's model)",
+        tolerance = Tolerance::ulp(20.0),
+    )]
+    #[inline]
+    pub fn specular_cook_torrance<T: Real>(
+        #[Reflectance] f0: T::Vec3,
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[Cosine] n_dot_h: T,
+        #[Cosine] v_dot_h: T,
+        #[Roughness] roughness: Roughness<T>,
+    ) -> T::Vec3 {
+        fresnel_schlick(f0, v_dot_h) * cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness)
+    }
+
+    /// The seed renderer's metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
+    /// kd = (1 − F)(1 − metallic), f = kd · albedo/π + Cook-Torrance specular [Karis 2013].
+    ///
+    /// Shade-level: albedo and metallic are clamped to `[0, 1]`, and the specular lobe clamps as
+    /// [`specular_cook_torrance`].
+    #[entry(
+        formula = "f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular",
+        source = "Karis 2013 (the seed renderer's model)",
+        tolerance = Tolerance::ulp(16.0),
+    )]
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn brdf_metallic_roughness<T: Real>(
+        #[Reflectance] albedo: T::Vec3,
+        #[Reflectance] metallic: T,
+        #[Roughness] roughness: Roughness<T>,
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[Cosine] n_dot_h: T,
+        #[Cosine] v_dot_h: T,
+    ) -> T::Vec3 {
+        let albedo = albedo.saturate();
+        let metallic = metallic.saturate();
+        let dielectric = T::lit(0.04);
+        // mix(0.04, albedo, metallic) as two non-negative terms: 0.04 + (albedo − 0.04) m would
+        // cancel for dark metals.
+        let f0 = T::Vec3::splat(dielectric * (T::ONE - metallic)) + albedo * metallic;
+        let c = v_dot_h.saturate();
+        let f = fresnel_schlick(f0, c);
+        // kd = (1 − F)(1 − metallic), with 1 − F = (1 − f0)(1 − (1 − c)⁵) and
+        // 1 − f0 = mix(1 − 0.04, 1 − albedo, metallic): products and sums of non-negative terms,
+        // where 1 − F itself would cancel at grazing v·h.
+        let one_minus_f0 = T::Vec3::splat(T::ONE - dielectric) * (T::ONE - metallic)
+            + (T::Vec3::splat(T::ONE) - albedo) * metallic;
+        let kd = one_minus_f0 * (one_minus_pow5_complement(c) * (T::ONE - metallic));
+        kd * diffuse_lambert::<T>(albedo) + f * cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness)
+    }
 }

@@ -4,6 +4,7 @@
 pub mod blend;
 pub mod brdf;
 pub mod catalogue;
+pub mod choice;
 pub mod color;
 pub mod env;
 #[cfg(feature = "gpu")]

@@ -8,7 +8,8 @@
 //! and texel) are display-encoded and made linear by [`decode_color`] with the caller's
 //! transfer; alpha, metallic, roughness, occlusion and opacity are linear.
 
-use crate::color::decode_color;
+use crate::catalogue::declare::catalogue;
+use crate::color::{decode_color, Transfer};
 use crate::real::{Real, Vector2, Vector3};
 
 /// A material's authored constants.
@@ -101,12 +102,23 @@ pub struct MaterialSurface<T: Real> {
     pub occlusion: T,
 }
 
-/// (metallic, roughness) from a texel of a glTF packed metallic-roughness map: metallic in
-/// B, roughness in G (R is unused; glTF puts occlusion there in some assets). Clamped to
-/// `[0, 1]`.
-#[inline]
-pub fn metallic_roughness_from_packed<T: Real>(texel: T::Vec3) -> T::Vec2 {
-    T::Vec2::new(texel.z().saturate(), texel.y().saturate())
+catalogue! {
+    module: Material;
+
+    /// (metallic, roughness) from a texel of a glTF packed metallic-roughness map: metallic in
+    /// B, roughness in G (R is unused; glTF puts occlusion there in some assets). Clamped to
+    /// `[0, 1]`.
+    #[entry(
+        formula = "(saturate(texel.b), saturate(texel.g)) = (metallic, roughness)",
+        source = "glTF 2.0 metallicRoughnessTexture",
+        tolerance = Tolerance::ulp(0.0),
+    )]
+    #[inline]
+    pub fn metallic_roughness_from_packed<T: Real>(
+        #[Reflectance] texel: T::Vec3,
+    ) -> T::Vec2 {
+        T::Vec2::new(texel.z().saturate(), texel.y().saturate())
+    }
 }
 
 /// The linear surface of `factors` and `texels`: colour-like inputs decoded by `transfer`
@@ -116,7 +128,7 @@ pub fn metallic_roughness_from_packed<T: Real>(texel: T::Vec3) -> T::Vec2 {
 pub fn resolve_material<T: Real>(
     factors: &MaterialFactors<T>,
     texels: &MaterialTexels<T>,
-    transfer: u32,
+    transfer: Transfer,
 ) -> MaterialSurface<T> {
     let strength = factors
         .emissive_strength

@@ -1,13 +1,21 @@
 //! Normal mapping: perturbation of the geometric normal by a tangent-space normal map.
 //!
 //! Twin: `shaders/normal.wgsl`. The map texel is the stored value in [0, 1]³ (linear, not
-//! sRGB); `green` selects the convention of its second channel: 0 = OpenGL (+Y up, as glTF),
-//! 1 = DirectX (+Y down).
+//! sRGB); `green` selects the [`GreenConvention`] of its second channel.
 
+use crate::catalogue::declare::catalogue;
+use crate::choice::choice;
 use crate::real::{Real, Vector2, Vector3};
 
-/// The normal-map conventions of the `green` argument, by code.
-pub const GREEN_CONVENTIONS: &[&str] = &["opengl", "directx"];
+choice! {
+    /// The convention of a normal map's green channel, in the order of the WGSL `green` codes.
+    pub enum GreenConvention (past the last: OpenGl) {
+        /// +Y up, as glTF 2.0 stores it.
+        OpenGl = "opengl",
+        /// +Y down.
+        DirectX = "directx",
+    }
+}
 
 #[inline]
 fn positive_finite<T: Real>(x: T) -> bool {
@@ -16,74 +24,92 @@ fn positive_finite<T: Real>(x: T) -> bool {
 
 /// The tangent-space normal of a texel: 2 · texel − 1, with green negated for DirectX maps.
 #[inline]
-fn unpack<T: Real>(texel: T::Vec3, green: u32) -> T::Vec3 {
+fn unpack<T: Real>(texel: T::Vec3, green: GreenConvention) -> T::Vec3 {
     let t = texel.saturate();
     let two = T::lit(2.0);
     let y = two * t.y() - T::ONE;
     T::Vec3::new(
         two * t.x() - T::ONE,
-        if green == 1 { -y } else { y },
+        if green == GreenConvention::DirectX {
+            -y
+        } else {
+            y
+        },
         two * t.z() - T::ONE,
     )
 }
 
-/// Perturbs the unit geometric normal `n` by a normal-map texel, with the cotangent frame of
-/// the surface built from screen-space derivatives of position and texture coordinate
-/// [Schüler 2013, "Normal mapping without precomputed tangents"].
-///
-/// The derivatives are arguments so that compute shaders and the CPU can call it; a fragment
-/// shader feeds it `dpdx`/`dpdy` through `fragment_perturb_normal` in the WGSL. A degenerate
-/// UV mapping (zero determinant of the UV derivatives, or a zero frame) returns `n`, as does a
-/// texel whose normal has no length. The result has unit length.
-#[inline]
-pub fn perturb_normal<T: Real>(
-    n: T::Vec3,
-    dp_dx: T::Vec3,
-    dp_dy: T::Vec3,
-    duv_dx: T::Vec2,
-    duv_dy: T::Vec2,
-    texel: T::Vec3,
-    green: u32,
-) -> T::Vec3 {
-    let det = duv_dx.x() * duv_dy.y() - duv_dx.y() * duv_dy.x();
-    if !positive_finite(det.max(-det)) {
-        return n;
-    }
-    let dp_dy_perp = dp_dy.cross(n);
-    let dp_dx_perp = n.cross(dp_dx);
-    let t = dp_dy_perp * duv_dx.x() + dp_dx_perp * duv_dy.x();
-    let b = dp_dy_perp * duv_dx.y() + dp_dx_perp * duv_dy.y();
-    let scale2 = t.dot(t).max(b.dot(b));
-    if !positive_finite(scale2) {
-        return n;
-    }
-    // Scale-invariant frame: both axes by the same 1/√max(|T|², |B|²).
-    let inv = T::ONE / scale2.sqrt();
-    let m = unpack::<T>(texel, green);
-    (t * (inv * m.x()) + b * (inv * m.y()) + n * m.z()).normalize_or(n)
-}
+catalogue! {
+    module: Normal;
 
-/// Perturbs the unit geometric normal `n` with a vertex tangent `tangent` and handedness `w`
-/// (glTF's TANGENT.w: the bitangent is w · (n × t)): the tangent is made orthogonal to n
-/// first (Gram-Schmidt). A tangent parallel to n returns `n`. The result has unit length.
-/// As the tangent approaches n the frame is ill-conditioned in any precision: the `f32`
-/// error grows as 1/sin∠(t, n).
-#[inline]
-pub fn perturb_normal_tangent<T: Real>(
-    n: T::Vec3,
-    tangent: T::Vec3,
-    w: T,
-    texel: T::Vec3,
-    green: u32,
-) -> T::Vec3 {
-    let t = tangent - n * n.dot(tangent);
-    let len2 = t.dot(t);
-    if !positive_finite(len2) {
-        return n;
+    /// Perturbs the unit geometric normal `n` by a normal-map texel, with the cotangent frame of
+    /// the surface built from screen-space derivatives of position and texture coordinate
+    /// [Schüler 2013, "Normal mapping without precomputed tangents"].
+    ///
+    /// The derivatives are arguments so that compute shaders and the CPU can call it; a fragment
+    /// shader feeds it `dpdx`/`dpdy` through `fragment_perturb_normal` in the WGSL. A degenerate
+    /// UV mapping (zero determinant of the UV derivatives, or a zero frame) returns `n`, as does a
+    /// texel whose normal has no length. The result has unit length.
+    #[entry(
+        formula = "normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)",
+        source = "Schüler 2013",
+        tolerance = Tolerance::new(16.0, 1e-5),
+    )]
+    #[inline]
+    pub fn perturb_normal<T: Real>(
+        #[Direction] n: T::Vec3,
+        #[Derivative] dp_dx: T::Vec3,
+        #[Derivative] dp_dy: T::Vec3,
+        #[Derivative] duv_dx: T::Vec2,
+        #[Derivative] duv_dy: T::Vec2,
+        #[Reflectance] texel: T::Vec3,
+        #[choice] green: GreenConvention,
+    ) -> T::Vec3 {
+        let det = duv_dx.x() * duv_dy.y() - duv_dx.y() * duv_dy.x();
+        if !positive_finite(det.max(-det)) {
+            return n;
+        }
+        let dp_dy_perp = dp_dy.cross(n);
+        let dp_dx_perp = n.cross(dp_dx);
+        let t = dp_dy_perp * duv_dx.x() + dp_dx_perp * duv_dy.x();
+        let b = dp_dy_perp * duv_dx.y() + dp_dx_perp * duv_dy.y();
+        let scale2 = t.dot(t).max(b.dot(b));
+        if !positive_finite(scale2) {
+            return n;
+        }
+        // Scale-invariant frame: both axes by the same 1/√max(|T|², |B|²).
+        let inv = T::ONE / scale2.sqrt();
+        let m = unpack::<T>(texel, green);
+        (t * (inv * m.x()) + b * (inv * m.y()) + n * m.z()).normalize_or(n)
     }
-    let t = t / len2.sqrt();
-    let sign = if w < T::ZERO { -T::ONE } else { T::ONE };
-    let b = n.cross(t) * sign;
-    let m = unpack::<T>(texel, green);
-    (t * m.x() + b * m.y() + n * m.z()).normalize_or(n)
+
+    /// Perturbs the unit geometric normal `n` with a vertex tangent `tangent` and handedness `w`
+    /// (glTF's TANGENT.w: the bitangent is w · (n × t)): the tangent is made orthogonal to n
+    /// first (Gram-Schmidt). A tangent parallel to n returns `n`. The result has unit length.
+    /// As the tangent approaches n the frame is ill-conditioned in any precision: the `f32`
+    /// error grows as 1/sin∠(t, n).
+    #[entry(
+        formula = "normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1",
+        source = "glTF 2.0 tangent space; Mikkelsen 2008",
+        tolerance = Tolerance::new(16.0, 2e-4),
+    )]
+    #[inline]
+    pub fn perturb_normal_tangent<T: Real>(
+        #[Direction] n: T::Vec3,
+        #[Derivative] tangent: T::Vec3,
+        #[Derivative] w: T,
+        #[Reflectance] texel: T::Vec3,
+        #[choice] green: GreenConvention,
+    ) -> T::Vec3 {
+        let t = tangent - n * n.dot(tangent);
+        let len2 = t.dot(t);
+        if !positive_finite(len2) {
+            return n;
+        }
+        let t = t / len2.sqrt();
+        let sign = if w < T::ZERO { -T::ONE } else { T::ONE };
+        let b = n.cross(t) * sign;
+        let m = unpack::<T>(texel, green);
+        (t * m.x() + b * m.y() + n * m.z()).normalize_or(n)
+    }
 }

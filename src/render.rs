@@ -19,14 +19,15 @@ use glam::DVec3;
 use crate::blend::{blend_over, blend_over_alpha, draw_order, DrawItem};
 use crate::env::{self, EnvError, Equirect, Source};
 use crate::ibl::{dfg_lut_uv, roughness_to_lod, sh9_irradiance, DfgModel};
-use crate::light::PunctualLight;
+use crate::light::{LightKind, PunctualLight};
 use crate::lut::{DfgLut, LutError};
 use crate::material::{
     metallic_roughness_from_packed, resolve_material, MaterialFactors, MaterialTexels,
 };
-use crate::normal::perturb_normal;
+use crate::normal::{perturb_normal, GreenConvention};
 use crate::real::{Real, Vector2, Vector3};
 use crate::shade::{display_color, shade_fragment, shade_lights, IndirectLight, ShadeOptions};
+use crate::tonemap::Tonemapper;
 
 /// The built-in scenes, by `--scene` name.
 pub const SCENES: &[&str] = &["grid", "textured", "furnace"];
@@ -224,8 +225,8 @@ pub struct Scene {
     pub env: Source,
     /// Shading options (tone mapper, transfers, multiple scattering).
     pub options: ShadeOptions,
-    /// Normal-map green convention (0 OpenGL, 1 DirectX).
-    pub green: u32,
+    /// Normal-map green convention.
+    pub green: GreenConvention,
 }
 
 /// The camera basis and pixel mapping of a render, in `f32` as both sides use it.
@@ -1010,7 +1011,7 @@ fn factors(base: [f32; 3], metallic: f32, roughness: f32) -> MaterialFactors<f32
 fn point_light(position: [f32; 3], color: [f32; 3], intensity: f32) -> PunctualLight<f32> {
     PunctualLight {
         position: glam::Vec3::from_array(position),
-        kind: 1,
+        kind: LightKind::Point,
         direction: glam::Vec3::NEG_Z,
         range: 40.0,
         color: glam::Vec3::from_array(color),
@@ -1051,7 +1052,7 @@ fn grid_scene() -> Scene {
     spheres.push(glass);
     let spot = PunctualLight {
         position: glam::Vec3::new(-3.0, 3.5, 4.0),
-        kind: 2,
+        kind: LightKind::Spot,
         direction: glam::Vec3::new(0.6, -0.7, -0.8),
         range: 30.0,
         color: glam::Vec3::new(1.0, 0.95, 0.8),
@@ -1060,7 +1061,7 @@ fn grid_scene() -> Scene {
         cos_inner: 0.97,
     };
     let sun = PunctualLight {
-        kind: 0,
+        kind: LightKind::Directional,
         direction: glam::Vec3::new(-0.3, -0.6, -1.0),
         color: glam::Vec3::new(1.0, 0.9, 0.75),
         intensity: 1.2,
@@ -1080,7 +1081,7 @@ fn grid_scene() -> Scene {
         textures: Vec::new(),
         env: Source::Builtin,
         options: ShadeOptions::default(),
-        green: 0,
+        green: GreenConvention::OpenGl,
     }
 }
 
@@ -1210,7 +1211,7 @@ fn textured_scene() -> Scene {
             point_light([-3.0, 2.5, 3.0], [1.0, 0.9, 0.8], 25.0),
             point_light([3.0, -1.0, 2.5], [0.4, 0.6, 1.0], 12.0),
             PunctualLight {
-                kind: 0,
+                kind: LightKind::Directional,
                 direction: glam::Vec3::new(0.4, -0.5, -0.8),
                 ..point_light([0.0; 3], [1.0, 1.0, 1.0], 1.5)
             },
@@ -1218,7 +1219,7 @@ fn textured_scene() -> Scene {
         textures: textured_maps(),
         env: Source::Builtin,
         options: ShadeOptions::default(),
-        green: 0,
+        green: GreenConvention::OpenGl,
     }
 }
 
@@ -1241,10 +1242,10 @@ fn furnace_scene() -> Scene {
         textures: Vec::new(),
         env: Source::Uniform([0.5; 3]),
         options: ShadeOptions {
-            tonemap: 5,
+            tonemap: Tonemapper::Identity,
             ..ShadeOptions::default()
         },
-        green: 0,
+        green: GreenConvention::OpenGl,
     }
 }
 

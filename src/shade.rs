@@ -7,12 +7,14 @@
 //! irradiance and the DFG LUT.
 
 use crate::brdf::{brdf_metallic_roughness, fresnel_schlick_roughness, MIN_SHADE_N_DOT_V};
-use crate::color::encode_color;
+use crate::catalogue::declare::catalogue;
+use crate::choice::choice;
+use crate::color::{encode_color, Transfer};
 use crate::ibl::{diffuse_ibl, multiscatter_ibl, specular_ibl};
 use crate::light::{light_incidence, Incidence, PunctualLight, MAX_LIGHTS};
 use crate::material::MaterialSurface;
 use crate::real::{Real, Roughness, Vector3};
-use crate::tonemap::tonemap;
+use crate::tonemap::{tonemap, Tonemapper};
 
 /// What a fragment read from the image-based light.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -25,29 +27,38 @@ pub struct IndirectLight<T: Real> {
     pub dfg: T::Vec2,
 }
 
+choice! {
+    /// The split sum of the indirect specular light, in the order of the WGSL `multiscatter`
+    /// codes.
+    pub enum Scattering (past the last: Single) {
+        /// Single scattering: prefiltered · (F_r · scale + bias) [Karis 2013].
+        Single = "single",
+        /// Multiple scattering, which conserves energy [Fdez-Agüera 2019].
+        Multiple = "multiple",
+    }
+}
+
 /// How a fragment is shaded and written.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ShadeOptions {
-    /// Transfer of the authored colours (material and light colours), a code of
-    /// [`TRANSFERS`](crate::color::TRANSFERS); the seed's gamma 2.2 is 0.
-    pub transfer: u32,
-    /// 1: Fdez-Agüera's multiple-scattering split sum for indirect light; 0: the seed's
-    /// single-scattering split sum.
-    pub multiscatter: u32,
-    /// The tone mapper, a code of [`TONEMAPPERS`](crate::tonemap::TONEMAPPERS).
-    pub tonemap: u32,
-    /// Transfer of the output, a code of [`TRANSFERS`](crate::color::TRANSFERS).
-    pub output: u32,
+    /// Transfer of the authored colours (material and light colours).
+    pub transfer: Transfer,
+    /// The split sum of the indirect light.
+    pub scattering: Scattering,
+    /// The tone mapper.
+    pub tonemap: Tonemapper,
+    /// Transfer of the output.
+    pub output: Transfer,
 }
 
 impl Default for ShadeOptions {
-    /// The seed renderer's: gamma 2.2 in and out, Uncharted 2, with multiple scattering on.
+    /// Display gamma 2.2 in and out, Uncharted 2 [Hable 2010], multiple scattering.
     fn default() -> Self {
         ShadeOptions {
-            transfer: 0,
-            multiscatter: 1,
-            tonemap: 0,
-            output: 0,
+            transfer: Transfer::Gamma,
+            scattering: Scattering::Multiple,
+            tonemap: Tonemapper::Uncharted2,
+            output: Transfer::Gamma,
         }
     }
 }
@@ -114,7 +125,7 @@ pub fn shade_lights<T: Real>(
     v: T::Vec3,
     position: T::Vec3,
     lights: &[PunctualLight<T>],
-    transfer: u32,
+    transfer: Transfer,
 ) -> T::Vec3 {
     let count = lights.len().min(MAX_LIGHTS);
     let mut sum = T::Vec3::splat(T::ZERO);
@@ -127,8 +138,8 @@ pub fn shade_lights<T: Real>(
 /// Indirect light by the split sum, times occlusion [Karis 2013]; shade-level, so n·v is
 /// clamped to ≥ 1e-4 and roughness to [0.045, 1], the values the caller's reads should use
 /// too. Single scattering
-/// (`multiscatter` 0): specular_ibl + (1 − F_r)(1 − metallic) · diffuse_ibl, F_r the
-/// roughness-aware Fresnel at n·v. Multiple scattering (1): E = FssEss + FmsEms of
+/// ([`Scattering::Single`]): specular_ibl + (1 − F_r)(1 − metallic) · diffuse_ibl, F_r the
+/// roughness-aware Fresnel at n·v. Multiple scattering ([`Scattering::Multiple`]): E = FssEss + FmsEms of
 /// [`multiscatter_ibl`] weights the prefiltered radiance, and (1 − E)(1 − metallic) the
 /// diffuse [Fdez-Agüera 2019], which conserves energy: a white dielectric or metal in a uniform
 /// environment reflects it exactly.
@@ -138,7 +149,7 @@ pub fn shade_indirect<T: Real>(
     n: T::Vec3,
     v: T::Vec3,
     indirect: &IndirectLight<T>,
-    multiscatter: u32,
+    scattering: Scattering,
 ) -> T::Vec3 {
     let n_dot_v = n.dot(v).clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
     // Shade-level: the roughness that the LUT and the prefiltered level were read at.
@@ -151,7 +162,7 @@ pub fn shade_indirect<T: Real>(
     let one = T::Vec3::splat(T::ONE);
     let diffuse_weight = T::ONE - surface.metallic.saturate();
     let diffuse = diffuse_ibl::<T>(surface.albedo, indirect.irradiance);
-    let light = if multiscatter == 1 {
+    let light = if scattering == Scattering::Multiple {
         let e = multiscatter_ibl::<T>(f0, indirect.dfg);
         let prefiltered = indirect
             .prefiltered
@@ -165,11 +176,28 @@ pub fn shade_indirect<T: Real>(
     light * surface.occlusion.saturate()
 }
 
-/// A linear colour for display: [`tonemap`] with `tonemap`, then [`encode_color`] with
-/// `transfer`.
-#[inline]
-pub fn display_color<T: Real>(rgb: T::Vec3, tonemapper: u32, transfer: u32) -> T::Vec3 {
-    encode_color::<T>(tonemap::<T>(rgb, tonemapper), transfer)
+catalogue! {
+    module: Shade;
+
+    /// A linear colour for display: [`tonemap`] with `tonemap`, then [`encode_color`] with
+    /// `transfer`.
+    // The absolute bound: aces_hill and khr_pbr_neutral err by up to 6e-7 near 0, which
+    // the display curve's slope there (c^(1/2.2) is steep near 0) multiplies; 1M random
+    // inputs reached 6.5e-7 (aces-hill, gamma), far below an 8-bit step (2e-3).
+    #[entry(
+        formula = "encode_color(tonemap(rgb, tonemapper), transfer)",
+        source = "the seed renderer (Uncharted 2, gamma 2.2)",
+        tolerance = Tolerance::new(24.0, 1e-5),
+        gpu_tolerance = Tolerance::new(48.0, 1e-5),
+    )]
+    #[inline]
+    pub fn display_color<T: Real>(
+        #[Radiance] rgb: T::Vec3,
+        #[choice] tonemapper: Tonemapper,
+        #[choice] transfer: Transfer,
+    ) -> T::Vec3 {
+        encode_color::<T>(tonemap::<T>(rgb, tonemapper), transfer)
+    }
 }
 
 /// The linear radiance leaving a fragment towards `v`: [`shade_indirect`] + `direct` (the
@@ -181,9 +209,9 @@ pub fn shade_radiance<T: Real>(
     v: T::Vec3,
     indirect: &IndirectLight<T>,
     direct: T::Vec3,
-    multiscatter: u32,
+    scattering: Scattering,
 ) -> T::Vec3 {
-    shade_indirect(surface, n, v, indirect, multiscatter) + direct + surface.emissive
+    shade_indirect(surface, n, v, indirect, scattering) + direct + surface.emissive
 }
 
 /// A whole fragment: [`shade_radiance`] through [`display_color`], with the surface's alpha.
@@ -196,7 +224,7 @@ pub fn shade_fragment<T: Real>(
     direct: T::Vec3,
     options: &ShadeOptions,
 ) -> Fragment<T> {
-    let radiance = shade_radiance(surface, n, v, indirect, direct, options.multiscatter);
+    let radiance = shade_radiance(surface, n, v, indirect, direct, options.scattering);
     Fragment {
         color: display_color::<T>(radiance, options.tonemap, options.output),
         alpha: surface.alpha.saturate(),

@@ -15,7 +15,7 @@ fn default_lut_is_within_1e4_of_the_integral_at_every_texel() {
     // Every texel of a 16 × 16 LUT, and the edge and corner texels of a 128 × 128 one
     // (where n·v and r come closest to 0), both models.
     let mut worst = 0.0f64;
-    for (m, model) in DfgModel::ALL.into_iter().enumerate() {
+    for (m, model) in DfgModel::ALL.iter().copied().enumerate() {
         let lut = bake(model, 16, LUT_DEFAULT_SAMPLES);
         let mut points: Vec<(f64, f64, [f64; 2])> = Vec::new();
         for j in 0..16 {

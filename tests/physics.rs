@@ -446,7 +446,7 @@ proptest! {
     fn perturbed_normals_are_unit_and_flat_maps_change_nothing(
         n in direction(0.0), a in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), tex in (0.0..=1.0f64, 0.0..=1.0f64, 0.3..=1.0f64), w in -1.0..1.0f64,
     ) {
-        use refshade::normal::{perturb_normal, perturb_normal_tangent};
+        use refshade::normal::{perturb_normal, perturb_normal_tangent, GreenConvention};
         // A surface patch through the origin: tangent axes t, b ⟂ n; positions p = s t + u b.
         let t = n.any_orthonormal_vector();
         let b = n.cross(t);
@@ -454,21 +454,21 @@ proptest! {
         // uv = (s, u) exactly, so duv = the (s, u) components of dp.
         let uv = |dp: DVec3| DVec2::new(dp.dot(t), dp.dot(b));
         let texel = DVec3::new(tex.0, tex.1, tex.2);
-        let p = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), texel, 0);
+        let p = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), texel, GreenConvention::OpenGl);
         prop_assert!((p.length() - 1.0).abs() < 1e-12);
         // The cotangent frame of this patch is (t, b, n): the vertex-tangent form agrees.
-        let q = perturb_normal_tangent::<f64>(n, t + n * a.2, 1.0, texel, 0);
+        let q = perturb_normal_tangent::<f64>(n, t + n * a.2, 1.0, texel, GreenConvention::OpenGl);
         prop_assert!((p - q).length() < 1e-9, "{p} vs {q}");
         // A flat texel leaves n alone; a degenerate UV mapping returns n.
         let flat = DVec3::new(0.5, 0.5, 1.0);
-        prop_assert!((perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), flat, 0) - n).length() < 1e-12);
-        prop_assert_eq!(perturb_normal::<f64>(n, dp_dx, dp_dy, DVec2::ZERO, DVec2::new(0.3, 0.1), texel, 0), n);
+        prop_assert!((perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), flat, GreenConvention::OpenGl) - n).length() < 1e-12);
+        prop_assert_eq!(perturb_normal::<f64>(n, dp_dx, dp_dy, DVec2::ZERO, DVec2::new(0.3, 0.1), texel, GreenConvention::OpenGl), n);
         // DirectX maps store green flipped.
-        let dx = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), DVec3::new(tex.0, 1.0 - tex.1, tex.2), 1);
+        let dx = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), DVec3::new(tex.0, 1.0 - tex.1, tex.2), GreenConvention::DirectX);
         prop_assert!((dx - p).length() < 1e-9);
         // Handedness flips the bitangent.
-        let mirrored = perturb_normal_tangent::<f64>(n, t, -w.abs() - 1e-3, texel, 0);
-        let mirrored_texel = perturb_normal_tangent::<f64>(n, t, 1.0, DVec3::new(tex.0, 1.0 - tex.1, tex.2), 0);
+        let mirrored = perturb_normal_tangent::<f64>(n, t, -w.abs() - 1e-3, texel, GreenConvention::OpenGl);
+        let mirrored_texel = perturb_normal_tangent::<f64>(n, t, 1.0, DVec3::new(tex.0, 1.0 - tex.1, tex.2), GreenConvention::OpenGl);
         prop_assert!((mirrored - mirrored_texel).length() < 1e-9);
     }
 

@@ -4,13 +4,16 @@
 
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proptest::prelude::*;
-use refshade::light::{light_incidence, PunctualLight};
+use refshade::color::Transfer;
+use refshade::light::{light_incidence, LightKind, PunctualLight};
 use refshade::material::{
     neutral_material_texels, resolve_material, MaterialFactors, MaterialSurface, MaterialTexels,
 };
 use refshade::shade::{
-    shade_fragment, shade_indirect, shade_light, shade_lights, IndirectLight, ShadeOptions,
+    shade_fragment, shade_indirect, shade_light, shade_lights, IndirectLight, Scattering,
+    ShadeOptions,
 };
+use refshade::tonemap::Tonemapper;
 
 fn srgb_decode(c: f64) -> f64 {
     if c <= 0.04045 {
@@ -28,7 +31,7 @@ proptest! {
     fn resolve_material_multiplies_decoded_factors_and_texels(
         base in rgb(), base_alpha in unit(), emissive in rgb(), metallic in unit(), roughness in unit(),
         strength in 0.0..10.0f64, tex_base in rgb(), tex_alpha in unit(), tex_m in unit(), tex_r in unit(),
-        tex_e in rgb(), occlusion in unit(), opacity in unit(), transfer in 0u32..3,
+        tex_e in rgb(), occlusion in unit(), opacity in unit(), code in 0u32..3,
     ) {
         let factors = MaterialFactors::<f64> {
             base_color: base, base_alpha, emissive, metallic, roughness, emissive_strength: strength,
@@ -37,8 +40,8 @@ proptest! {
             base_color: tex_base, base_alpha: tex_alpha, metallic: tex_m, roughness: tex_r,
             emissive: tex_e, occlusion, opacity,
         };
-        let s = resolve_material(&factors, &texels, transfer);
-        let decode = |c: f64| match transfer { 0 => c.powf(2.2), 1 => srgb_decode(c), _ => c };
+        let s = resolve_material(&factors, &texels, Transfer::ALL[code as usize]);
+        let decode = |c: f64| match code { 0 => c.powf(2.2), 1 => srgb_decode(c), _ => c };
         for k in 0..3 {
             prop_assert!((s.albedo[k] - decode(base[k]) * decode(tex_base[k])).abs() <= 1e-15);
             prop_assert!((s.emissive[k] - decode(emissive[k]) * decode(tex_e[k]) * strength).abs() <= 1e-14);
@@ -64,7 +67,7 @@ proptest! {
         let indirect = IndirectLight::<f64> {
             prefiltered: DVec3::ONE, irradiance: DVec3::splat(std::f64::consts::PI), dfg: DVec2::new(scale, bias),
         };
-        let out = shade_indirect(&surface, DVec3::Z, v, &indirect, 1);
+        let out = shade_indirect(&surface, DVec3::Z, v, &indirect, Scattering::Multiple);
         prop_assert!((out - DVec3::ONE).abs().max_element() <= 1e-12, "{:?}", out);
     }
 
@@ -80,7 +83,7 @@ proptest! {
         };
         let v = DVec3::new((1.0 - n_dot_v * n_dot_v).sqrt(), 0.0, n_dot_v);
         let indirect = IndirectLight::<f64> { prefiltered: pre, irradiance: irr, dfg: DVec2::new(scale, bias) };
-        let out = shade_indirect(&surface, DVec3::Z, v, &indirect, 0);
+        let out = shade_indirect(&surface, DVec3::Z, v, &indirect, Scattering::Single);
         let r = roughness.clamp(0.045, 1.0);
         for k in 0..3 {
             let f0 = 0.04 * (1.0 - metallic) + albedo[k] * metallic;
@@ -95,7 +98,7 @@ proptest! {
 fn point(position: DVec3, intensity: f64) -> PunctualLight<f64> {
     PunctualLight {
         position,
-        kind: 1,
+        kind: LightKind::Point,
         direction: DVec3::NEG_Z,
         range: 10.0,
         color: DVec3::ONE,
@@ -110,7 +113,7 @@ fn light_incidence_of_each_kind() {
     let p = DVec3::ZERO;
     // Point: towards the light, intensity times the windowed inverse square.
     let light = point(DVec3::new(0.0, 0.0, 2.0), 8.0);
-    let i = light_incidence(&light, p, 2);
+    let i = light_incidence(&light, p, Transfer::Linear);
     let window = (1.0 - (2.0f64 / 10.0).powi(4)).powi(2);
     assert!((i.l - DVec3::Z).length() < 1e-15);
     assert!(
@@ -120,18 +123,24 @@ fn light_incidence_of_each_kind() {
             < 1e-14
     );
     // Spot: on its axis fully lit; outside the outer cone dark.
-    let spot = PunctualLight { kind: 2, ..light };
-    assert_eq!(light_incidence(&spot, p, 2).radiance, i.radiance);
-    let aside = light_incidence(&spot, DVec3::new(3.0, 0.0, 0.0), 2);
+    let spot = PunctualLight {
+        kind: LightKind::Spot,
+        ..light
+    };
+    assert_eq!(
+        light_incidence(&spot, p, Transfer::Linear).radiance,
+        i.radiance
+    );
+    let aside = light_incidence(&spot, DVec3::new(3.0, 0.0, 0.0), Transfer::Linear);
     assert_eq!(aside.radiance, DVec3::ZERO);
     // Directional: against its direction, no falloff; the colour decoded by the transfer.
     let sun = PunctualLight {
-        kind: 0,
+        kind: LightKind::Directional,
         direction: DVec3::new(0.0, -2.0, 0.0),
         color: DVec3::splat(0.5),
         ..light
     };
-    let s = light_incidence(&sun, DVec3::splat(1e6), 0);
+    let s = light_incidence(&sun, DVec3::splat(1e6), Transfer::Gamma);
     assert!((s.l - DVec3::Y).length() < 1e-15);
     assert!(
         (s.radiance - DVec3::splat(8.0 * 0.5f64.powf(2.2)))
@@ -139,10 +148,8 @@ fn light_incidence_of_each_kind() {
             .max_element()
             < 1e-14
     );
-    // Unknown kinds and a light at the point itself send nothing usable.
-    let none = light_incidence(&PunctualLight { kind: 7, ..light }, p, 2);
-    assert_eq!((none.l, none.radiance), (DVec3::ZERO, DVec3::ZERO));
-    let here = light_incidence(&point(p, 8.0), p, 2);
+    // A light at the point itself sends nothing usable.
+    let here = light_incidence(&point(p, 8.0), p, Transfer::Linear);
     assert_eq!(here.l, DVec3::ZERO);
 }
 
@@ -156,7 +163,7 @@ fn shade_light_is_the_brdf_times_irradiance_times_cosine() {
             ..Default::default()
         },
         &neutral_material_texels(),
-        2,
+        Transfer::Linear,
     );
     let n = DVec3::Z;
     let v = DVec3::new(0.6, 0.0, 0.8);
@@ -227,7 +234,7 @@ fn hostile_inputs_give_finite_fragments() {
         };
         let light = PunctualLight::<f32> {
             position: v3(&mut pick),
-            kind: (pick().to_bits() % 4),
+            kind: LightKind::ALL[(pick().to_bits() % 3) as usize],
             direction: v3(&mut pick),
             range: pick(),
             color: v3(&mut pick),
@@ -240,17 +247,17 @@ fn hostile_inputs_give_finite_fragments() {
             irradiance: v3(&mut pick),
             dfg: Vec2::new(pick(), pick()),
         };
-        let surface = resolve_material(&factors, &texels, 0);
+        let surface = resolve_material(&factors, &texels, Transfer::Gamma);
         // Unit n and v, as the functions require; everything else hostile.
         let (n, v) = (Vec3::Z, Vec3::new(0.6, 0.0, 0.8));
-        let direct = shade_lights(&surface, n, v, v3(&mut pick), &[light; 3], 0);
+        let direct = shade_lights(&surface, n, v, v3(&mut pick), &[light; 3], Transfer::Gamma);
         for options in [
             ShadeOptions::default(),
             ShadeOptions {
-                multiscatter: 0,
-                tonemap: 5,
-                output: 2,
-                transfer: 1,
+                scattering: Scattering::Single,
+                tonemap: Tonemapper::Identity,
+                output: Transfer::Linear,
+                transfer: Transfer::Srgb,
             },
         ] {
             let f = shade_fragment(&surface, n, v, &indirect, direct, &options);

@@ -418,7 +418,7 @@ fn every_reference_names_a_catalogue_function() {
 fn dfg_converges_to_the_quadrature_integral() {
     let dfg = catalogue::find("dfg").unwrap();
     let mut worst = [0.0f64; 3];
-    for (code, model) in catalogue::DFG_MODEL_NAMES.iter().enumerate() {
+    for (code, model) in refshade::ibl::DfgModel::NAMES.iter().enumerate() {
         for n_dot_v in [0.05, 0.2, 0.5, 0.8, 1.0] {
             for roughness in [0.05, 0.25, 0.5, 0.75, 1.0] {
                 let (scale, bias) = dfg_quadrature(n_dot_v, roughness, code == 1);

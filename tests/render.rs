@@ -2,11 +2,13 @@
 //! of their single renders, missing maps as their neutral maps, and the draw order of
 //! transparent objects. CPU against GPU is in cli/tests/render.rs.
 
+use refshade::color::Transfer;
 use refshade::env::Source;
 use refshade::light::PunctualLight;
 use refshade::render::{
     builtin_scene, render_cpu, Environment, Image, Scene, Texture, View, MAP_NAMES,
 };
+use refshade::shade::Scattering;
 
 mod scenes;
 use scenes::{
@@ -35,10 +37,10 @@ fn sphere_pixels(scene: &Scene, size: usize) -> Vec<bool> {
 }
 
 /// The largest relative deviation from 0.5 of any channel of a sphere pixel.
-fn furnace_worst(multiscatter: u32) -> (f64, usize) {
+fn furnace_worst(scattering: Scattering) -> (f64, usize) {
     let mut scene = builtin_scene("furnace").unwrap();
-    scene.options.output = 2; // linear: the test reads radiance
-    scene.options.multiscatter = multiscatter;
+    scene.options.output = Transfer::Linear; // the test reads radiance
+    scene.options.scattering = scattering;
     let env = small_env(&scene.env);
     let size = 96;
     let image = render_cpu::<f32>(&scene, &env, size, size).unwrap();
@@ -58,7 +60,7 @@ fn furnace_worst(multiscatter: u32) -> (f64, usize) {
 
 #[test]
 fn the_furnace_spheres_reflect_the_environment_within_two_percent() {
-    let (worst, pixels) = furnace_worst(1);
+    let (worst, pixels) = furnace_worst(Scattering::Multiple);
     eprintln!("furnace, multiple scattering: worst {worst:.3e} over {pixels} pixels");
     assert!(pixels > 1000, "the mask found {pixels} sphere pixels");
     assert!(
@@ -71,7 +73,7 @@ fn the_furnace_spheres_reflect_the_environment_within_two_percent() {
 fn without_multiple_scattering_the_furnace_shows_the_spheres() {
     // The check above can fail: the seed's single-scattering split sum loses the energy of
     // rough metals (and the dielectric lobe's overshoot).
-    let (worst, _) = furnace_worst(0);
+    let (worst, _) = furnace_worst(Scattering::Single);
     eprintln!("furnace, single scattering: worst {worst:.4}");
     assert!(worst > 0.05, "single scattering stays within {worst:.4}");
 }

@@ -126,7 +126,8 @@ fn catalogue_and_rust_modules_name_the_same_functions() {
         let rust = std::fs::read_to_string(format!("{root}/src/{}.rs", m.name())).unwrap();
         let public: Vec<&str> = rust
             .lines()
-            .filter_map(|l| l.strip_prefix("pub fn "))
+            // Catalogued functions stand indented inside their module's `catalogue!` block.
+            .filter_map(|l| l.trim_start().strip_prefix("pub fn "))
             .map(|l| l.split(['<', '(']).next().unwrap())
             .filter(|name| !wgsl::COMPOSITE.contains(name) && !wgsl::HOST_ONLY.contains(name))
             .collect();

@@ -46,15 +46,7 @@ fn extension(path: &Path) -> String {
 }
 
 pub fn lut(args: &LutArgs) -> Result<(), Usage> {
-    let model = DfgModel::ALL
-        .into_iter()
-        .find(|m| m.name() == args.model)
-        .ok_or_else(|| {
-            Usage(format!(
-                "unknown model '{}'; expected schlick-ggx or height-correlated",
-                args.model
-            ))
-        })?;
+    let model: DfgModel = crate::render::choice(&args.model, "model")?;
     let format = extension(&args.out);
     if !["csv", "exr", "png"].contains(&format.as_str()) {
         return Err(Usage(format!(

@@ -6,10 +6,10 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Args;
-use refshade::color::TRANSFERS;
+use refshade::choice::Choice;
 use refshade::gpu::{self, Gpu};
 use refshade::render::{self, EnvironmentSettings, Image, SCENES};
-use refshade::tonemap::TONEMAPPERS;
+use refshade::shade::Scattering;
 use serde_json::json;
 
 use crate::Usage;
@@ -68,17 +68,14 @@ pub struct RenderArgs {
     json: bool,
 }
 
-fn choice(names: &[&str], word: &str, what: &str) -> Result<u32, Usage> {
-    names
-        .iter()
-        .position(|n| *n == word)
-        .map(|i| i as u32)
-        .ok_or_else(|| {
-            Usage(format!(
-                "unknown {what} '{word}'; expected one of {}",
-                names.join(", ")
-            ))
-        })
+/// The variant named `word`, or the one-line message that lists the names.
+pub fn choice<C: Choice>(word: &str, what: &str) -> Result<C, Usage> {
+    C::from_name(word).ok_or_else(|| {
+        Usage(format!(
+            "unknown {what} '{word}'; expected one of {}",
+            C::NAMES.join(", ")
+        ))
+    })
 }
 
 fn write_png(image: &Image, path: &Path) -> Result<(), Usage> {
@@ -127,18 +124,14 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
         )));
     }
     if let Some(t) = &args.tonemap {
-        scene.options.tonemap = choice(TONEMAPPERS, t, "tone mapper")?;
+        scene.options.tonemap = choice(t, "tone mapper")?;
     }
-    scene.options.transfer = choice(TRANSFERS, &args.transfer, "transfer")?;
-    scene.options.output = choice(TRANSFERS, &args.output, "output transfer")?;
+    scene.options.transfer = choice(&args.transfer, "transfer")?;
+    scene.options.output = choice(&args.output, "output transfer")?;
     if args.single_scatter {
-        scene.options.multiscatter = 0;
+        scene.options.scattering = Scattering::Single;
     }
-    scene.green = choice(
-        refshade::normal::GREEN_CONVENTIONS,
-        &args.green,
-        "green convention",
-    )?;
+    scene.green = choice(&args.green, "green convention")?;
     if let Some(spec) = &args.env {
         scene.env = crate::bake::source(spec)?;
     }

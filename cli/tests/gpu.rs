@@ -289,7 +289,7 @@ fn fragment_perturb_normal_takes_the_derivatives_of_the_fragment_stage() {
     // dpdy are exact: dp/dx = (0.01, 0, 0.003), dp/dy = (0, 0.02, 0), duv/dx = (1/64, 0),
     // duv/dy = (0, -1/32). The texel varies per pixel; both green conventions.
     let (w, h) = (64u32, 32u32);
-    for green in [0u32, 1] {
+    for &green in refshade::normal::GreenConvention::ALL {
         let source = format!(
             "{}\nfn texel_at(frag: vec4<f32>) -> vec3<f32> {{
     return vec3<f32>(fract(frag.x * 0.37), fract(frag.y * 0.23), 0.5 + 0.5 * fract(frag.x * 0.11 + frag.y * 0.07));
@@ -299,9 +299,10 @@ fn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {{
     let position = vec3<f32>(0.01 * frag.x, 0.02 * frag.y, 0.003 * frag.x);
     let uv = vec2<f32>(frag.x / 64.0, 1.0 - frag.y / 32.0);
     let n = normalize(vec3<f32>(-0.003, 0.0, 0.01));
-    return vec4<f32>(fragment_perturb_normal(n, position, uv, texel_at(frag), {green}u), 1.0);
+    return vec4<f32>(fragment_perturb_normal(n, position, uv, texel_at(frag), {code}u), 1.0);
 }}",
-            wgsl::compose(&[Module::Normal])
+            wgsl::compose(&[Module::Normal]),
+            code = green.code()
         );
         let pixels = gpu.run_fragment_shader(&source, w, h).unwrap();
         let mut worst = 0.0f64;

@@ -44,8 +44,14 @@ fn frame_words(scene: &Scene, env: &Environment, view: &View) -> Words {
     w.v3(view.forward).u(view.height);
     w.v3(view.right).u(scene.spheres.len() as u32);
     w.v3(view.up).u(env.levels.len() as u32);
-    w.u(o.transfer).u(o.multiscatter).u(o.tonemap).u(o.output);
-    w.u(scene.textures.len() as u32).u(scene.green).u(0).u(0);
+    w.u(o.transfer.code())
+        .u(o.scattering.code())
+        .u(o.tonemap.code())
+        .u(o.output.code());
+    w.u(scene.textures.len() as u32)
+        .u(scene.green.code())
+        .u(0)
+        .u(0);
     for c in env.sh9 {
         w.v3(c).f(0.0);
     }
@@ -60,7 +66,7 @@ fn light_words(lights: &[PunctualLight<f32>]) -> Words {
     for k in 0..MAX_LIGHTS {
         match lights.get(k).filter(|_| k < count) {
             Some(l) => {
-                w.v3(l.position.to_array()).u(l.kind);
+                w.v3(l.position.to_array()).u(l.kind.code());
                 w.v3(l.direction.to_array()).f(l.range);
                 w.v3(l.color.to_array()).f(l.intensity);
                 w.f(l.cos_outer).f(l.cos_inner).u(0).u(0);

@@ -32,7 +32,7 @@ pub fn hundred_lights(seed: u32) -> Vec<PunctualLight<f32>> {
     (0..MAX_LIGHTS)
         .map(|k| PunctualLight {
             position: glam::Vec3::new(8.0 * next() - 4.0, 8.0 * next() - 4.0, 1.0 + 4.0 * next()),
-            kind: (k % 3) as u32,
+            kind: refshade::light::LightKind::ALL[k % 3],
             direction: glam::Vec3::new(next() - 0.5, next() - 0.5, -1.0),
             range: 6.0 + 10.0 * next(),
             color: glam::Vec3::new(next(), next(), next()),
@@ -48,8 +48,8 @@ pub fn hundred_lights(seed: u32) -> Vec<PunctualLight<f32>> {
 pub fn lit_grid(lights: Vec<PunctualLight<f32>>) -> Scene {
     let mut scene = builtin_scene("grid").unwrap();
     scene.env = Source::Uniform([0.0; 3]);
-    scene.options.tonemap = 5;
-    scene.options.output = 2;
+    scene.options.tonemap = refshade::tonemap::Tonemapper::Identity;
+    scene.options.output = refshade::color::Transfer::Linear;
     scene.lights = lights;
     scene
 }
