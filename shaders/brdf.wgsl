@@ -24,7 +24,8 @@ fn refshade_one_minus_pow5_complement(c: f32) -> f32 {
     return c * (1.0 + y * (1.0 + y * (1.0 + y * (1.0 + y))));
 }
 
-// GGX / Trowbridge-Reitz distribution [Trowbridge-Reitz 1975; Walter et al. 2007]
+// GGX / Trowbridge-Reitz distribution
+// α² / (π ((n·h)² (α² − 1) + 1)²)  [Trowbridge-Reitz 1975; Walter et al. 2007]
 // D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2)
 fn d_ggx(n_dot_h: f32, alpha: f32) -> f32 {
     let x = saturate(n_dot_h);
@@ -35,7 +36,8 @@ fn d_ggx(n_dot_h: f32, alpha: f32) -> f32 {
     return a2 / (REFSHADE_PI * denom * denom);
 }
 
-// Schlick-GGX masking [Schlick 1994; Karis 2013]: G1 = x / (x (1 - k) + k); 0 where x = k = 0.
+// Schlick-GGX masking: G1 = x / (x (1 - k) + k); 0 where x = k = 0.
+// x / (x (1 − k) + k)  [Schlick 1994; Karis 2013]
 fn g1_schlick_ggx(n_dot_x: f32, k: f32) -> f32 {
     let x = saturate(n_dot_x);
     let kk = saturate(k);
@@ -43,24 +45,28 @@ fn g1_schlick_ggx(n_dot_x: f32, k: f32) -> f32 {
     return select(0.0, x / denom, denom > 0.0);
 }
 
-// Separable Smith-Schlick-GGX [Schlick 1994; Karis 2013]: G = G1(n.v) G1(n.l)
+// Separable Smith-Schlick-GGX: G = G1(n.v) G1(n.l)
+// g1(n·v) · g1(n·l)  [Schlick 1994; Karis 2013]
 fn g_smith_schlick_ggx(n_dot_v: f32, n_dot_l: f32, k: f32) -> f32 {
     return g1_schlick_ggx(n_dot_v, k) * g1_schlick_ggx(n_dot_l, k);
 }
 
-// Schlick k for analytic lights [Karis 2013]: k = (r + 1)^2 / 8
+// Schlick k for analytic lights: k = (r + 1)^2 / 8
+// (r + 1)² / 8  [Karis 2013]
 fn k_direct(roughness: f32) -> f32 {
     let r1 = saturate(roughness) + 1.0;
     return r1 * r1 / 8.0;
 }
 
-// Schlick k for image-based light [Karis 2013]: k = r^2 / 2
+// Schlick k for image-based light: k = r^2 / 2
+// r² / 2  [Karis 2013]
 fn k_ibl(roughness: f32) -> f32 {
     let r = saturate(roughness);
     return r * r / 2.0;
 }
 
-// Smith Lambda for GGX [Heitz 2014]: (-1 + sqrt(1 + alpha^2 (1 - x^2) / x^2)) / 2,
+// Smith Lambda for GGX: (-1 + sqrt(1 + alpha^2 (1 - x^2) / x^2)) / 2,
+// (−1 + √(1 + α² (1 − x²) / x²)) / 2  [Heitz 2014]
 // as t / (2 (1 + sqrt(1 + t))) to avoid the cancellation at small t.
 fn lambda_ggx(n_dot_x: f32, alpha: f32) -> f32 {
     let x = clamp(n_dot_x, REFSHADE_COSINE_FLOOR, 1.0);
@@ -69,12 +75,14 @@ fn lambda_ggx(n_dot_x: f32, alpha: f32) -> f32 {
     return t / (2.0 * (1.0 + sqrt(1.0 + t)));
 }
 
-// Height-correlated Smith G2 [Heitz 2014]: 1 / (1 + Lambda(n.v) + Lambda(n.l))
+// Height-correlated Smith G2: 1 / (1 + Lambda(n.v) + Lambda(n.l))
+// 1 / (1 + Λ(n·v) + Λ(n·l))  [Heitz 2014]
 fn g_smith_ggx_correlated(n_dot_v: f32, n_dot_l: f32, alpha: f32) -> f32 {
     return 1.0 / (1.0 + lambda_ggx(n_dot_v, alpha) + lambda_ggx(n_dot_l, alpha));
 }
 
-// Height-correlated Smith visibility V = G2 / (4 n.v n.l) [Heitz 2014; Filament]
+// Height-correlated Smith visibility V = G2 / (4 n.v n.l)
+// 0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²))  [Heitz 2014; Filament]
 fn v_smith_ggx_correlated(n_dot_v: f32, n_dot_l: f32, alpha: f32) -> f32 {
     let nv = clamp(n_dot_v, REFSHADE_COSINE_FLOOR, 1.0);
     let nl = clamp(n_dot_l, REFSHADE_COSINE_FLOOR, 1.0);
@@ -93,17 +101,20 @@ fn refshade_schlick_mix(f0: vec3<f32>, f90: vec3<f32>, c: f32) -> vec3<f32> {
     return f0 * refshade_one_minus_pow5_complement(cc) + f90 * refshade_pow5(1.0 - cc);
 }
 
-// Schlick Fresnel [Schlick 1994]: F = f0 + (1 - f0)(1 - v.h)^5
+// Schlick Fresnel: F = f0 + (1 - f0)(1 - v.h)^5
+// f0 + (1 − f0) (1 − v·h)⁵  [Schlick 1994]
 fn fresnel_schlick(f0: vec3<f32>, v_dot_h: f32) -> vec3<f32> {
     return fresnel_schlick_f90(f0, 1.0, v_dot_h);
 }
 
-// Schlick Fresnel with grazing reflectance [Schlick 1994]: F = f0 + (f90 - f0)(1 - v.h)^5
+// Schlick Fresnel with grazing reflectance: F = f0 + (f90 - f0)(1 - v.h)^5
+// f0 + (f90 − f0) (1 − v·h)⁵  [Schlick 1994]
 fn fresnel_schlick_f90(f0: vec3<f32>, f90: f32, v_dot_h: f32) -> vec3<f32> {
     return refshade_schlick_mix(saturate(f0), vec3<f32>(saturate(f90)), v_dot_h);
 }
 
-// Roughness-aware ambient Fresnel [Lagarde, after Karis 2013], not reciprocal by design:
+// Roughness-aware ambient Fresnel, not reciprocal by design
+// f0 + (max(1 − r, f0) − f0) (1 − n·v)⁵  [Lagarde 2011, after Karis 2013; not reciprocal, by design]
 // F = f0 + (max(1 - r, f0) - f0)(1 - n.v)^5
 fn fresnel_schlick_roughness(f0: vec3<f32>, n_dot_v: f32, roughness: f32) -> vec3<f32> {
     let f0s = saturate(f0);
@@ -111,7 +122,8 @@ fn fresnel_schlick_roughness(f0: vec3<f32>, n_dot_v: f32, roughness: f32) -> vec
     return refshade_schlick_mix(f0s, max(f0s, vec3<f32>(grazing)), n_dot_v);
 }
 
-// Lambert [Lambert 1760]: albedo / pi
+// Lambert: albedo / pi
+// albedo / π  [Lambert 1760]
 fn diffuse_lambert(albedo: vec3<f32>) -> vec3<f32> {
     return albedo * REFSHADE_FRAC_1_PI;
 }
@@ -120,7 +132,8 @@ fn refshade_burley_scatter(f90: f32, x: f32) -> f32 {
     return 1.0 + (f90 - 1.0) * refshade_pow5(1.0 - saturate(x));
 }
 
-// Disney diffuse [Burley 2012]: albedo/pi S(n.l) S(n.v), S(x) = 1 + (f90 - 1)(1 - x)^5,
+// Disney diffuse: albedo/pi S(n.l) S(n.v), S(x) = 1 + (f90 - 1)(1 - x)^5,
+// albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²  [Burley 2012]
 // f90 = 0.5 + 2 r (l.h)^2
 fn diffuse_burley(albedo: vec3<f32>, n_dot_v: f32, n_dot_l: f32, l_dot_h: f32, roughness: f32) -> vec3<f32> {
     let lh = saturate(l_dot_h);
@@ -140,13 +153,15 @@ fn refshade_cook_torrance_dv(n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, roughness
     return d_ggx(n_dot_h, r * r) * vis;
 }
 
-// Cook-Torrance specular [Cook and Torrance 1982; Karis 2013], the seed renderer's model:
+// Cook-Torrance specular, the seed renderer's model
+// D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)  [Cook and Torrance 1982; Karis 2013 (the seed renderer's model)]
 // D(alpha) G_schlick_ggx(k_direct) F / (4 n.v n.l)
 fn specular_cook_torrance(f0: vec3<f32>, n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, v_dot_h: f32, roughness: f32) -> vec3<f32> {
     return fresnel_schlick(f0, v_dot_h) * refshade_cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness);
 }
 
-// Metallic-roughness BRDF [Karis 2013]: f0 = mix(0.04, albedo, metallic),
+// Metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
+// f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular  [Karis 2013 (the seed renderer's model)]
 // kd = (1 - F)(1 - metallic), f = kd albedo/pi + specular
 fn brdf_metallic_roughness(albedo: vec3<f32>, metallic: f32, roughness: f32, n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, v_dot_h: f32) -> vec3<f32> {
     let base = saturate(albedo);

@@ -2,16 +2,19 @@
 // Inputs are display-referred and clamped to [0, 1] first, as a render target does.
 
 // Gamma decode, c^2.2 (the seed renderer's display gamma)
+// c^2.2  [the seed renderer's display gamma]
 fn gamma_to_linear(c: f32) -> f32 {
     return pow(saturate(c), 2.2);
 }
 
 // Gamma encode, c^(1/2.2)
+// c^(1/2.2)  [the seed renderer's display gamma]
 fn linear_to_gamma(c: f32) -> f32 {
     return pow(saturate(c), 1.0 / 2.2);
 }
 
-// Exact sRGB decode [IEC 61966-2-1]: c / 12.92 up to 0.04045, else ((c + 0.055) / 1.055)^2.4
+// Exact sRGB decode: c / 12.92 up to 0.04045, else ((c + 0.055) / 1.055)^2.4
+// c ≤ 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055)^2.4  [IEC 61966-2-1]
 fn srgb_to_linear(c: f32) -> f32 {
     let x = saturate(c);
     if x <= 0.04045 {
@@ -20,7 +23,8 @@ fn srgb_to_linear(c: f32) -> f32 {
     return pow((x + 0.055) / 1.055, 2.4);
 }
 
-// Exact sRGB encode [IEC 61966-2-1]: 12.92 c up to 0.0031308, else 1.055 c^(1/2.4) - 0.055
+// Exact sRGB encode: 12.92 c up to 0.0031308, else 1.055 c^(1/2.4) - 0.055
+// c ≤ 0.0031308 ? 12.92 c : 1.055 c^(1/2.4) − 0.055  [IEC 61966-2-1]
 fn linear_to_srgb(c: f32) -> f32 {
     let x = saturate(c);
     if x <= 0.0031308 {
@@ -30,7 +34,8 @@ fn linear_to_srgb(c: f32) -> f32 {
 }
 
 // Authored colour to linear: transfer 0 = gamma 2.2, 1 = exact sRGB, otherwise linear
-// (clamped to [0, 1] like the others).
+// per channel: gamma_to_linear | srgb_to_linear | saturate, by transfer  [the seed renderer (gamma); IEC 61966-2-1 (sRGB)]
+// (clamped to like the others).
 fn decode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
     switch transfer {
         case 0u: {
@@ -46,7 +51,8 @@ fn decode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
 }
 
 // Linear colour to display: transfer 0 = gamma 2.2, 1 = exact sRGB, otherwise linear, which
-// keeps HDR values (clamped to [0, 1e18], NaN to 0).
+// per channel: linear_to_gamma | linear_to_srgb | clamp(c, 0, 1e18), by transfer  [the seed renderer (gamma); IEC 61966-2-1 (sRGB)]
+// keeps HDR values (clamped to, NaN to 0).
 fn encode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
     switch transfer {
         case 0u: {

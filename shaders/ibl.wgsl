@@ -6,13 +6,15 @@ const DFG_MODEL_HEIGHT_CORRELATED: u32 = 1u;
 // Terms per partial sum in dfg.
 const DFG_SUM_BLOCK: u32 = 256u;
 
-// Hammersley point [Hammersley 1964; Dammertz 2012]: (i / n, radical inverse of i); n = 0 as 1.
+// Hammersley point: (i / n, radical inverse of i); n = 0 as 1.
+// (i / n, radical_inverse_base2(i))  [Hammersley 1964; Dammertz 2012]
 fn hammersley(i: u32, n: u32) -> vec2<f32> {
     let radical_inverse = f32(reverseBits(i)) * 2.3283064365386963e-10;
     return vec2<f32>(f32(i) / f32(max(n, 1u)), radical_inverse);
 }
 
-// GGX half vector in tangent space [Walter et al. 2007; Karis 2013]:
+// GGX half vector in tangent space
+// φ = 2π ξ.x, cos²θ = (1 − ξ.y) / (1 + (α² − 1) ξ.y); (sinθ cosφ, sinθ sinφ, cosθ)  [Walter et al. 2007; Karis 2013]
 // phi = 2 pi xi.x, cos^2 theta = (1 - xi.y) / (1 + (alpha^2 - 1) xi.y), density D(h) (n.h).
 fn importance_sample_ggx(xi: vec2<f32>, alpha: f32) -> vec3<f32> {
     let a = clamp(alpha, REFSHADE_ALPHA_FLOOR, 1.0);
@@ -27,7 +29,8 @@ fn importance_sample_ggx(xi: vec2<f32>, alpha: f32) -> vec3<f32> {
     return vec3<f32>(sin_theta * cos(phi), sin_theta * sin(phi), cos_theta);
 }
 
-// GGX visible-normal sampling [Heitz 2018; Dupuy and Benyoub 2023]: a tangent-space half
+// GGX visible-normal sampling: a tangent-space half
+// h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α v.x, α v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)  [Heitz 2018; Dupuy and Benyoub 2023]
 // vector with density G1(v) max(0, v.h) D(h) / (n.v), by the spherical-cap construction.
 // v.z is clamped to >= 0; a zero v is taken as the normal.
 fn importance_sample_ggx_visible(xi: vec2<f32>, v: vec3<f32>, alpha: f32) -> vec3<f32> {
@@ -50,7 +53,8 @@ fn importance_sample_ggx_visible(xi: vec2<f32>, v: vec3<f32>, alpha: f32) -> vec
     return select(vec3<f32>(0.0, 0.0, 1.0), unstretched / sqrt(len2_h), len2_h > 0.0);
 }
 
-// Split-sum DFG term (scale, bias), E_spec = f0 scale + bias [Karis 2013]:
+// Split-sum DFG term (scale, bias), E_spec = f0 scale + bias
+// (scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX visible-normal importance sampling  [Karis 2013]
 // the integral of ((1 - Fc), Fc) f/F cos(theta_l), Fc = (1 - v.h)^5, from visible-normal
 // samples at the Hammersley set shifted by half a cell; each weight is G2 / G1(v).
 // model: DFG_MODEL_SCHLICK_GGX or DFG_MODEL_HEIGHT_CORRELATED.
@@ -102,13 +106,15 @@ fn dfg(n_dot_v: f32, roughness: f32, model: u32, samples: u32) -> vec2<f32> {
 // The largest radiance (and SH coefficient magnitude) the readers take: +-inf become it.
 const REFSHADE_RADIANCE_CAP: f32 = 1e18;
 
-// Prefiltered-environment mip level [the baker's and the reader's one mapping]:
+// Prefiltered-environment mip level
+// r · (levels − 1)  [the baker's and the reader's one mapping; Karis 2013]
 // lod = r (levels - 1); level 0 is the mirror, the last level r = 1.
 fn roughness_to_lod(roughness: f32, levels: u32) -> f32 {
     return saturate(roughness) * f32(max(levels, 1u) - 1u);
 }
 
-// Split-sum specular [Karis 2013]: prefiltered (F_r scale + bias), F_r the roughness-aware
+// Split-sum specular: prefiltered (F_r scale + bias), F_r the roughness-aware
+// prefiltered · (F_r · scale + bias), F_r = fresnel_schlick_roughness(f0, n·v, r)  [Karis 2013]
 // Fresnel at n.v, dfg = the LUT's (scale, bias).
 fn specular_ibl(prefiltered: vec3<f32>, f0: vec3<f32>, n_dot_v: f32, roughness: f32, dfg: vec2<f32>) -> vec3<f32> {
     let f = fresnel_schlick_roughness(f0, n_dot_v, roughness);
@@ -116,7 +122,8 @@ fn specular_ibl(prefiltered: vec3<f32>, f0: vec3<f32>, n_dot_v: f32, roughness: 
     return l * (f * saturate(dfg.x) + vec3<f32>(saturate(dfg.y)));
 }
 
-// Single plus multiple scattering for image-based light [Fdez-Aguera 2019]:
+// Single plus multiple scattering for image-based light
+// FssEss + Ems · FssEss · Favg / (1 − Favg · Ems); FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0)/21  [Fdez-Agüera 2019]
 // FssEss = f0 scale + bias, Ems = 1 - (scale + bias), Favg = f0 + (1 - f0) / 21,
 // FmsEms = Ems FssEss Favg / (1 - Favg Ems); returns FssEss + FmsEms.
 fn multiscatter_ibl(f0: vec3<f32>, dfg: vec2<f32>) -> vec3<f32> {
@@ -134,7 +141,8 @@ fn multiscatter_ibl(f0: vec3<f32>, dfg: vec2<f32>) -> vec3<f32> {
     return fss_ess + fss_ess * f_avg * ems / denom;
 }
 
-// Energy compensation for direct light [Kulla and Conty 2017; Filament]: 1 + f0 (1/E - 1),
+// Energy compensation for direct light: 1 + f0 (1/E - 1),
+// 1 + f0 (1/E − 1), E = scale + bias  [Kulla and Conty 2017; Filament]
 // E = scale + bias, the lobe's directional albedo at f0 = 1.
 fn energy_compensation(f0: vec3<f32>, e: f32) -> vec3<f32> {
     let ee = clamp(e, 1e-4, 1.0);
@@ -142,6 +150,7 @@ fn energy_compensation(f0: vec3<f32>, e: f32) -> vec3<f32> {
 }
 
 // DFG LUT coordinate: texel centres at (i + 0.5) / N, so with linear filtering and
+// (n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge  [SPEC.md LUT layout]
 // clamp-to-edge the coordinate is (n.v, r).
 fn dfg_lut_uv(n_dot_v: f32, roughness: f32) -> vec2<f32> {
     return vec2<f32>(saturate(n_dot_v), saturate(roughness));
@@ -154,6 +163,7 @@ fn refshade_sh_coefficient(c: vec3<f32>) -> vec3<f32> {
     return clamp(c, vec3<f32>(-REFSHADE_RADIANCE_CAP), vec3<f32>(REFSHADE_RADIANCE_CAP));
 }
 
+// Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4), real SH to l = 2  [Ramamoorthi and Hanrahan 2001]
 fn sh9_irradiance(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, c4: vec3<f32>, c5: vec3<f32>, c6: vec3<f32>, c7: vec3<f32>, c8: vec3<f32>) -> vec3<f32> {
     let d = clamp(n, vec3<f32>(-1.0), vec3<f32>(1.0));
     let y0 = 0.28209479177387814;   // 1 / (2 sqrt(pi))
@@ -176,6 +186,7 @@ fn sh9_irradiance(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3:
 }
 
 // Lambertian diffuse from irradiance: albedo E / pi.
+// albedo · E / π  [Lambert; Ramamoorthi and Hanrahan 2001]
 fn diffuse_ibl(albedo: vec3<f32>, irradiance: vec3<f32>) -> vec3<f32> {
     let e = clamp(irradiance, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
     return saturate(albedo) * e * REFSHADE_FRAC_1_PI;

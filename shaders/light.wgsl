@@ -1,7 +1,8 @@
 // refshade light.wgsl: punctual light falloffs. Twin of src/light.rs. Needs color and normal
 // (refshade_normalize_or).
 
-// Windowed inverse-square falloff [Karis 2013]: saturate(1 - (d/r)^4)^2 / (d^2 + 1).
+// Windowed inverse-square falloff: saturate(1 - (d/r)^4)^2 / (d^2 + 1).
+// saturate(1 − (d/r)⁴)² / (d² + 1)  [Karis 2013]
 fn distance_falloff(distance: f32, radius: f32) -> f32 {
     let d = clamp(distance, 0.0, 1e18);
     let r = max(radius, 1e-18);
@@ -11,7 +12,8 @@ fn distance_falloff(distance: f32, radius: f32) -> f32 {
     return window * window / (d * d + 1.0);
 }
 
-// Smooth spot cone falloff [Lagarde and de Rousiers 2014]: t^2,
+// Smooth spot cone falloff: t^2,
+// t², t = saturate((cos θ − cos_outer) / (cos_inner − cos_outer))  [Lagarde and de Rousiers 2014]
 // t = saturate((cos - cos_outer) / (cos_inner - cos_outer)).
 fn spot_falloff(cos_theta: f32, cos_outer: f32, cos_inner: f32) -> f32 {
     let c = clamp(cos_theta, -1.0, 1.0);

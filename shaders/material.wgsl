@@ -40,6 +40,7 @@ fn neutral_material_texels() -> MaterialTexels {
 }
 
 // glTF packed metallic-roughness texel: (metallic, roughness) = (B, G).
+// (saturate(texel.b), saturate(texel.g)) = (metallic, roughness)  [glTF 2.0 metallicRoughnessTexture]
 fn metallic_roughness_from_packed(texel: vec3<f32>) -> vec2<f32> {
     return vec2<f32>(saturate(texel.z), saturate(texel.y));
 }

@@ -12,6 +12,7 @@ fn refshade_normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
 }
 
 // Normal perturbation with the cotangent frame from screen-space derivatives
+// normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)  [Schüler 2013]
 // [Schuler 2013]: T = (dp_dy x n) duv_dx.x + (n x dp_dx) duv_dy.x, B likewise with .y, both
 // scaled by 1 / sqrt(max(|T|^2, |B|^2)). A degenerate UV mapping returns n.
 fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, texel: vec3<f32>, green: u32) -> vec3<f32> {
@@ -33,6 +34,7 @@ fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2
 }
 
 // Normal perturbation with a vertex tangent and handedness w (glTF TANGENT.w): the tangent
+// normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1  [glTF 2.0 tangent space; Mikkelsen 2008]
 // made orthogonal to n, the bitangent w (n x t).
 fn perturb_normal_tangent(n: vec3<f32>, tangent: vec3<f32>, w: f32, texel: vec3<f32>, green: u32) -> vec3<f32> {
     let t0 = tangent - n * dot(n, tangent);

@@ -9,7 +9,8 @@ fn refshade_hdr_input(x: f32) -> f32 {
     return clamp(x, 0.0, REFSHADE_HDR_CAP);
 }
 
-// Hable's filmic curve [Hable 2010], A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30:
+// Hable's filmic curve, A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30
+// (x (A x + C B) + D E) / (x (A x + B) + D F) − E/F; A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30  [Hable 2010]
 // (x (A x + C B) + D E) / (x (A x + B) + D F) - E/F, over one common denominator,
 // x (A (F - E) x + B (C F - E)) / (F (x (A x + B) + D F)), with no cancellation near 0.
 fn hable(x: f32) -> f32 {
@@ -19,13 +20,15 @@ fn hable(x: f32) -> f32 {
     return num / den;
 }
 
-// Uncharted 2 [Hable 2010]: hable(2 x) / hable(11.2), at most 1 (exposure bias 2, white point 11.2)
+// Uncharted 2: hable(2 x) / hable(11.2), at most 1 (exposure bias 2, white point 11.2)
+// min(hable(2 x) / hable(11.2), 1)  [Hable 2010 (exposure bias 2, white point 11.2)]
 fn uncharted2(x: f32) -> f32 {
     let mapped = hable(2.0 * refshade_hdr_input(x));
     return min(mapped / hable(11.2), 1.0);
 }
 
-// ACES filmic fit [Narkowicz 2015]: clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)
+// ACES filmic fit: clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)
+// clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)  [Narkowicz 2015]
 fn aces_narkowicz(x: f32) -> f32 {
     let y = refshade_hdr_input(x);
     let num = y * (2.51 * y + 0.03);
@@ -42,7 +45,8 @@ fn refshade_rrt_and_odt_fit(v: vec3<f32>) -> vec3<f32> {
     return a / b;
 }
 
-// Fitted ACES RRT + ODT [Hill 2016, BakingLab]: saturate(M_out fit(M_in rgb)), no exposure boost.
+// Fitted ACES RRT + ODT: saturate(M_out fit(M_in rgb)), no exposure boost.
+// saturate(M_out · RRTAndODTFit(M_in · rgb)), RRTAndODTFit(v) = (v (v + 0.0245786) − 0.000090537) / (v (0.983729 v + 0.4329510) + 0.238081)  [Hill 2016 (BakingLab ACES fit), no exposure boost]
 fn aces_hill(rgb: vec3<f32>) -> vec3<f32> {
     let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
     // sRGB -> XYZ -> D65-to-D60 -> AP1 -> RRT saturation, applied by rows.
@@ -61,13 +65,15 @@ fn aces_hill(rgb: vec3<f32>) -> vec3<f32> {
     return saturate(out);
 }
 
-// Reinhard [Reinhard et al. 2002]: x / (1 + x)
+// Reinhard: x / (1 + x)
+// x / (1 + x)  [Reinhard et al. 2002]
 fn reinhard(x: f32) -> f32 {
     let y = refshade_hdr_input(x);
     return y / (1.0 + y);
 }
 
-// Extended Reinhard [Reinhard et al. 2002, eq. 4]: min(x (1 + x / w^2) / (1 + x), 1)
+// Extended Reinhard: min(x (1 + x / w^2) / (1 + x), 1)
+// min(x (1 + x / w²) / (1 + x), 1)  [Reinhard et al. 2002, eq. 4]
 fn reinhard_extended(x: f32, white: f32) -> f32 {
     let w = clamp(white, 1.0 / REFSHADE_HDR_CAP, REFSHADE_HDR_CAP);
     let y = clamp(x, 0.0, w);
@@ -79,7 +85,8 @@ const REFSHADE_PBR_NEUTRAL_F90: f32 = 0.04;
 const REFSHADE_PBR_NEUTRAL_START: f32 = 0.8 - 0.04;
 const REFSHADE_PBR_NEUTRAL_DESATURATION: f32 = 0.15;
 
-// Khronos PBR Neutral [Khronos 2024], as its specification writes it.
+// Khronos PBR Neutral, as its specification writes it.
+// Khronos PBR Neutral: offset f from min(rgb), compression above peak 0.76, desaturation 0.15  [Khronos PBR Neutral specification 2024]
 fn khr_pbr_neutral(rgb: vec3<f32>) -> vec3<f32> {
     let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
     let x = min(c.x, min(c.y, c.z));
@@ -106,7 +113,8 @@ fn khr_pbr_neutral(rgb: vec3<f32>) -> vec3<f32> {
 }
 
 // One entry for every operator, by code: 0 uncharted2, 1 aces-narkowicz, 2 aces-hill,
-// 3 reinhard, 4 khr-pbr-neutral, otherwise none (clamp to [0, 1e18], NaN to 0: HDR output).
+// uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | clamp(rgb, 0, 1e18), by tonemapper  [Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024]
+// 3 reinhard, 4 khr-pbr-neutral, otherwise none (clamp to, NaN to 0: HDR output).
 fn tonemap(rgb: vec3<f32>, tonemapper: u32) -> vec3<f32> {
     switch tonemapper {
         case 0u: {

@@ -41,7 +41,7 @@ fn one_minus_pow5_complement<T: Real>(c: T) -> T {
 catalogue! {
     module: Brdf;
 
-    /// GGX / Trowbridge-Reitz normal distribution [Trowbridge-Reitz 1975; Walter et al. 2007].
+    /// GGX / Trowbridge-Reitz normal distribution.
     ///
     /// D = α² / (π ((n·h)² (α² − 1) + 1)²), evaluated with 1 − (n·h)² = (1 − n·h)(1 + n·h) so that
     /// the highlight's peak (n·h → 1) keeps full precision. n·h is clamped to `[0, 1]`, α to
@@ -66,7 +66,7 @@ catalogue! {
         a2 / (T::PI * denom * denom)
     }
 
-    /// Schlick's approximation of the Smith masking term for GGX [Schlick 1994; Karis 2013].
+    /// Schlick's approximation of the Smith masking term for GGX.
     ///
     /// G1 = x / (x (1 − k) + k), with x = n·x clamped to `[0, 1]` and k to `[0, 1]`. Returns 0
     /// where the denominator vanishes (x = k = 0), the limit along x → 0.
@@ -90,7 +90,7 @@ catalogue! {
         }
     }
 
-    /// Separable Smith-Schlick-GGX geometry term G = G1(n·v) G1(n·l) [Schlick 1994; Karis 2013].
+    /// Separable Smith-Schlick-GGX geometry term G = G1(n·v) G1(n·l).
     ///
     /// Clamps as [`g1_schlick_ggx`].
     #[entry(
@@ -107,7 +107,7 @@ catalogue! {
         g1_schlick_ggx(n_dot_v, k) * g1_schlick_ggx(n_dot_l, k)
     }
 
-    /// Schlick k for analytic lights, k = (r + 1)² / 8 [Karis 2013]. r is clamped to `[0, 1]`.
+    /// Schlick k for analytic lights, k = (r + 1)² / 8. r is clamped to `[0, 1]`.
     #[entry(
         formula = "(r + 1)² / 8",
         source = "Karis 2013",
@@ -121,7 +121,7 @@ catalogue! {
         r1 * r1 / T::lit(8.0)
     }
 
-    /// Schlick k for image-based lighting, k = r² / 2 = α / 2 [Karis 2013]. r is clamped to `[0, 1]`.
+    /// Schlick k for image-based lighting, k = r² / 2 = α / 2. r is clamped to `[0, 1]`.
     #[entry(
         formula = "r² / 2",
         source = "Karis 2013",
@@ -135,7 +135,7 @@ catalogue! {
         r * r / T::lit(2.0)
     }
 
-    /// Smith Λ for GGX, Λ = (−1 + √(1 + α² (1 − x²) / x²)) / 2 [Heitz 2014].
+    /// Smith Λ for GGX, Λ = (−1 + √(1 + α² (1 − x²) / x²)) / 2.
     ///
     /// Evaluated as t / (2 (1 + √(1 + t))) with t = α² (1 − x)(1 + x) / x², which avoids the
     /// cancellation of −1 + √(1 + t) for small t. x = n·x is clamped to `[COSINE_FLOOR, 1]`
@@ -156,7 +156,7 @@ catalogue! {
         t / (T::lit(2.0) * (T::ONE + (T::ONE + t).sqrt()))
     }
 
-    /// Height-correlated Smith masking-shadowing G2 = 1 / (1 + Λ(n·v) + Λ(n·l)) [Heitz 2014].
+    /// Height-correlated Smith masking-shadowing G2 = 1 / (1 + Λ(n·v) + Λ(n·l)).
     ///
     /// Clamps as [`lambda_ggx`].
     #[entry(
@@ -173,7 +173,7 @@ catalogue! {
         T::ONE / (T::ONE + lambda_ggx(n_dot_v, alpha) + lambda_ggx(n_dot_l, alpha))
     }
 
-    /// Height-correlated Smith visibility V = G2 / (4 n·v n·l) for GGX [Heitz 2014; Filament].
+    /// Height-correlated Smith visibility V = G2 / (4 n·v n·l) for GGX.
     ///
     /// V = 0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²)). Both cosines are
     /// clamped to `[COSINE_FLOOR, 1]` (V → +∞ as both reach 0), α to `[0, 1]`.
@@ -210,7 +210,7 @@ catalogue! {
         f0 * one_minus_pow5_complement(c) + f90 * pow5(T::ONE - c)
     }
 
-    /// Schlick's Fresnel F = f0 + (1 − f0)(1 − c)⁵ with c = v·h [Schlick 1994].
+    /// Schlick's Fresnel F = f0 + (1 − f0)(1 − c)⁵ with c = v·h.
     ///
     /// c and each component of f0 are clamped to `[0, 1]`.
     #[entry(
@@ -227,7 +227,7 @@ catalogue! {
     }
 
     /// Schlick's Fresnel with a chosen grazing reflectance, F = f0 + (f90 − f0)(1 − c)⁵
-    /// [Schlick 1994].
+    ///.
     ///
     /// c, f90 and each component of f0 are clamped to `[0, 1]`.
     #[entry(
@@ -265,7 +265,7 @@ catalogue! {
         schlick_mix::<T>(f0, f0.map(|c| c.max(grazing)), n_dot_v)
     }
 
-    /// Lambertian diffuse, albedo / π [Lambert 1760].
+    /// Lambertian diffuse, albedo / π.
     ///
     /// Unclamped: finite for finite albedo.
     #[entry(
@@ -281,7 +281,7 @@ catalogue! {
     }
 
     /// Disney diffuse, albedo/π · S(n·l) S(n·v) with S(x) = 1 + (f90 − 1)(1 − x)⁵ and
-    /// f90 = 0.5 + 2 r (l·h)² [Burley 2012].
+    /// f90 = 0.5 + 2 r (l·h)².
     ///
     /// The cosines and r are clamped to `[0, 1]`; albedo is not clamped.
     #[entry(
@@ -342,7 +342,7 @@ catalogue! {
     }
 
     /// The seed renderer's metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
-    /// kd = (1 − F)(1 − metallic), f = kd · albedo/π + Cook-Torrance specular [Karis 2013].
+    /// kd = (1 − F)(1 − metallic), f = kd · albedo/π + Cook-Torrance specular.
     ///
     /// Shade-level: albedo and metallic are clamped to `[0, 1]`, and the specular lobe clamps as
     /// [`specular_cook_torrance`].

@@ -1,6 +1,6 @@
 //! Image-based lighting by the split-sum approximation: the Hammersley set, GGX importance
 //! sampling (of the distribution and of the visible normals) and the DFG term (the BRDF
-//! lookup table) [Karis 2013].
+//! lookup table).
 //!
 //! Twin: `shaders/ibl.wgsl`.
 
@@ -26,7 +26,7 @@ choice! {
     /// The geometry term of the split-sum DFG integral, in the order of the WGSL `model`
     /// codes.
     pub enum DfgModel (past the last: HeightCorrelated) {
-        /// Separable Schlick-GGX with k = r²/2 [Karis 2013], as most tutorials' LUTs.
+        /// Separable Schlick-GGX with k = r²/2, as most tutorials' LUTs.
         SchlickGgx = "schlick-ggx",
         /// Exact height-correlated Smith G2 [Heitz 2014], as Filament's LUT.
         HeightCorrelated = "height-correlated",
@@ -37,7 +37,7 @@ catalogue! {
     module: Ibl;
 
     /// Point i of the n-point Hammersley set, (i / n, radical inverse of i in base 2)
-    /// [Hammersley 1964; Dammertz 2012].
+    ///.
     ///
     /// n = 0 is taken as 1. For i < n both components lie in `[0, 1)`.
     #[entry(
@@ -55,7 +55,7 @@ catalogue! {
     }
 
     /// A GGX-distributed half vector in tangent space (z along the normal), from ξ ∈ `[0, 1)²`
-    /// [Walter et al. 2007; Karis 2013].
+    ///.
     ///
     /// φ = 2π ξ.x, cos²θ = (1 − ξ.y) / (1 + (α² − 1) ξ.y). The density of the result is
     /// D(h) (n·h). sin θ is computed from its own closed form, α² ξ.y / (1 − ξ.y + α² ξ.y),
@@ -84,7 +84,7 @@ catalogue! {
 
     /// A GGX half vector in tangent space drawn from the distribution of normals visible from
     /// v, D_v(h) = G1(v) max(0, v·h) D(h) / (n·v), by the spherical-cap construction
-    /// [Heitz 2018; Dupuy and Benyoub 2023].
+    ///.
     ///
     /// v is a tangent-space direction (z along the normal) of any nonzero length; its z is
     /// clamped to ≥ 0, and a zero vector is taken as the normal. ξ is clamped to `[0, 1]`, α to
@@ -241,7 +241,7 @@ catalogue! {
 
     /// Single- plus multiple-scattering specular energy for image-based light, FssEss + FmsEms,
     /// with FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0) / 21 and
-    /// FmsEms = Ems · FssEss · Favg / (1 − Favg · Ems) [Fdez-Agüera 2019].
+    /// FmsEms = Ems · FssEss · Favg / (1 − Favg · Ems).
     ///
     /// Multiplies the prefiltered radiance in place of `f0 · scale + bias`. f0 is clamped to
     /// `[0, 1]`, scale + bias to `[0, 1]`.
@@ -304,7 +304,7 @@ catalogue! {
 
     /// Irradiance E(n) from nine spherical-harmonic coefficients of radiance, in the order
     /// L00, L1−1, L10, L11, L2−2, L2−1, L20, L21, L22 of the real basis
-    /// [Ramamoorthi and Hanrahan 2001]: E(n) = Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4).
+    ///: E(n) = Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4).
     ///
     /// n should have unit length; it is not normalised, but its components are clamped to
     /// `[-1, 1]`, and the coefficients to `[-RADIANCE_CAP, RADIANCE_CAP]`.

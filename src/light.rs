@@ -11,7 +11,7 @@ catalogue! {
     module: Light;
 
     /// Windowed inverse-square falloff of a point or spot light of influence `radius`,
-    /// saturate(1 − (d/r)⁴)² / (d² + 1) [Karis 2013]: 1/d² far inside the radius, exactly 0
+    /// saturate(1 − (d/r)⁴)² / (d² + 1): 1/d² far inside the radius, exactly 0
     /// at and beyond it, and finite at d = 0 (the + 1 stands for a light 1 unit across).
     ///
     /// d is clamped to ≥ 0 and to at most 1e18, r to ≥ 1e-18. The window is evaluated as

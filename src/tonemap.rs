@@ -13,7 +13,7 @@ use crate::real::{Real, Vector3};
 pub const HDR_CAP: f64 = 1e18;
 
 /// Hable's filmic curve constants: shoulder strength, linear strength, linear angle,
-/// toe strength, toe numerator, toe denominator [Hable 2010].
+/// toe strength, toe numerator, toe denominator.
 const HABLE_A: f64 = 0.15;
 const HABLE_B: f64 = 0.50;
 const HABLE_C: f64 = 0.10;
@@ -21,7 +21,7 @@ const HABLE_D: f64 = 0.20;
 const HABLE_E: f64 = 0.02;
 const HABLE_F: f64 = 0.30;
 
-/// Uncharted 2's exposure bias and linear white point [Hable 2010].
+/// Uncharted 2's exposure bias and linear white point.
 pub const UNCHARTED2_EXPOSURE_BIAS: f64 = 2.0;
 /// Uncharted 2's linear white point W: `uncharted2(W / 2) = 1`.
 pub const UNCHARTED2_WHITE: f64 = 11.2;
@@ -52,7 +52,7 @@ choice! {
 catalogue! {
     module: Tonemap;
 
-    /// Hable's filmic curve (x (A x + C B) + D E) / (x (A x + B) + D F) − E/F [Hable 2010].
+    /// Hable's filmic curve (x (A x + C B) + D E) / (x (A x + B) + D F) − E/F.
     ///
     /// Evaluated over one common denominator, x (A (F − E) x + B (C F − E)) / (F (x (A x + B) + D F)),
     /// which is the same rational function without the cancellation of the − E/F near x = 0.
@@ -73,7 +73,7 @@ catalogue! {
         num / den
     }
 
-    /// Uncharted 2 tone mapping, hable(2 x) / hable(11.2) [Hable 2010].
+    /// Uncharted 2 tone mapping, hable(2 x) / hable(11.2).
     ///
     /// Clamped above at 1: past the white point x = 5.6 the curve would exceed it.
     #[entry(
@@ -90,7 +90,7 @@ catalogue! {
     }
 
     /// Narkowicz's fit of the ACES filmic curve, clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)
-    /// [Narkowicz 2015]. Uses no exposure pre-scale.
+    ///. Uses no exposure pre-scale.
     #[entry(
         formula = "clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)",
         source = "Narkowicz 2015",
@@ -159,7 +159,7 @@ catalogue! {
         mat3_rows::<T>(ACES_OUTPUT_ROWS, v.map(rrt_and_odt_fit)).saturate()
     }
 
-    /// Reinhard's global operator x / (1 + x) [Reinhard et al. 2002].
+    /// Reinhard's global operator x / (1 + x).
     #[entry(
         formula = "x / (1 + x)",
         source = "Reinhard et al. 2002",
@@ -174,7 +174,7 @@ catalogue! {
     }
 
     /// Extended Reinhard x (1 + x / w²) / (1 + x), which maps the white point w to 1
-    /// [Reinhard et al. 2002, eq. 4].
+    ///.
     ///
     /// w is clamped to `[1/HDR_CAP, HDR_CAP]`, and x to `[0, w]`: beyond w the curve exceeds 1,
     /// where the operator returns 1.

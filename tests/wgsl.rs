@@ -175,3 +175,38 @@ fn the_render_kernel_validates_over_the_library() {
         .iter()
         .any(|e| e.name == "refshade_render"));
 }
+
+/// The comment block right above `fn name(` in the WGSL twin.
+fn wgsl_header(entry: &refshade::catalogue::Entry) -> String {
+    let source = entry.module.source();
+    let at = source
+        .find(&format!("\nfn {}(", entry.name))
+        .unwrap_or_else(|| panic!("{} has no WGSL function", entry.name));
+    let lines: Vec<&str> = source[..at].lines().collect();
+    let start = lines
+        .iter()
+        .rposition(|l| !l.starts_with("//"))
+        .map_or(0, |k| k + 1);
+    lines[start..].join("\n")
+}
+
+#[test]
+fn wgsl_headers_carry_the_declared_formula_and_source() {
+    for entry in CATALOGUE {
+        let header = wgsl_header(entry);
+        assert!(
+            header.contains(entry.formula),
+            "shaders/{}.wgsl: the comment above {} lacks its formula `{}`:\n{header}",
+            entry.module.name(),
+            entry.name,
+            entry.formula
+        );
+        assert!(
+            header.contains(&format!("[{}]", entry.source)),
+            "shaders/{}.wgsl: the comment above {} lacks its source [{}]:\n{header}",
+            entry.module.name(),
+            entry.name,
+            entry.source
+        );
+    }
+}
