@@ -1,5 +1,5 @@
 // refshade brdf.wgsl: microfacet and diffuse BRDF terms. Twin of src/brdf.rs; the names,
-// argument orders and clamps are those of SPEC.md and the Rust documentation.
+// argument orders and clamps are those of docs/SPEC.md and the Rust documentation.
 // Cosines are clamped to [0, 1], `alpha` is r², `roughness` is perceptual r.
 
 const REFSHADE_PI: f32 = 3.14159265358979323846;
@@ -8,7 +8,7 @@ const REFSHADE_FRAC_1_PI: f32 = 0.318309886183790671538;
 const REFSHADE_ALPHA_FLOOR: f32 = 1e-8;
 // The smallest cosine a term divides by; its square is still a normal f32.
 const REFSHADE_COSINE_FLOOR: f32 = 1e-18;
-// Shade-level clamps (SPEC.md).
+// Shade-level clamps (docs/SPEC.md).
 const REFSHADE_MIN_SHADE_ROUGHNESS: f32 = 0.045;
 const REFSHADE_MIN_SHADE_N_DOT_V: f32 = 1e-4;
 
@@ -153,15 +153,15 @@ fn refshade_cook_torrance_dv(n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, roughness
     return d_ggx(n_dot_h, r * r) * vis;
 }
 
-// Cook-Torrance specular, the seed renderer's model
-// D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)  [Cook and Torrance 1982; Karis 2013 (the seed renderer's model)]
+// Cook-Torrance specular
+// D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)  [Cook and Torrance 1982; Karis 2013]
 // D(alpha) G_schlick_ggx(k_direct) F / (4 n.v n.l)
 fn specular_cook_torrance(f0: vec3<f32>, n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, v_dot_h: f32, roughness: f32) -> vec3<f32> {
     return fresnel_schlick(f0, v_dot_h) * refshade_cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness);
 }
 
 // Metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
-// f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular  [Karis 2013 (the seed renderer's model)]
+// f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular  [Karis 2013]
 // kd = (1 - F)(1 - metallic), f = kd albedo/pi + specular
 fn brdf_metallic_roughness(albedo: vec3<f32>, metallic: f32, roughness: f32, n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, v_dot_h: f32) -> vec3<f32> {
     let base = saturate(albedo);

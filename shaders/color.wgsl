@@ -1,14 +1,14 @@
 // refshade color.wgsl: display transfer functions, per channel. Twin of src/color.rs.
 // Inputs are display-referred and clamped to [0, 1] first, as a render target does.
 
-// Gamma decode, c^2.2 (the seed renderer's display gamma)
-// c^2.2  [the seed renderer's display gamma]
+// Gamma decode, c^2.2 (display gamma 2.2)
+// c^2.2  [display gamma 2.2]
 fn gamma_to_linear(c: f32) -> f32 {
     return pow(saturate(c), 2.2);
 }
 
 // Gamma encode, c^(1/2.2)
-// c^(1/2.2)  [the seed renderer's display gamma]
+// c^(1/2.2)  [display gamma 2.2]
 fn linear_to_gamma(c: f32) -> f32 {
     return pow(saturate(c), 1.0 / 2.2);
 }
@@ -34,7 +34,7 @@ fn linear_to_srgb(c: f32) -> f32 {
 }
 
 // Authored colour to linear: transfer 0 = gamma 2.2, 1 = exact sRGB, otherwise linear
-// per channel: gamma_to_linear | srgb_to_linear | saturate, by transfer  [the seed renderer (gamma); IEC 61966-2-1 (sRGB)]
+// per channel: gamma_to_linear | srgb_to_linear | saturate, by transfer  [display gamma 2.2; IEC 61966-2-1 (sRGB)]
 // (clamped to like the others).
 fn decode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
     switch transfer {
@@ -51,7 +51,7 @@ fn decode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
 }
 
 // Linear colour to display: transfer 0 = gamma 2.2, 1 = exact sRGB, otherwise linear, which
-// per channel: linear_to_gamma | linear_to_srgb | clamp(c, 0, 1e18), by transfer  [the seed renderer (gamma); IEC 61966-2-1 (sRGB)]
+// per channel: linear_to_gamma | linear_to_srgb | clamp(c, 0, 1e18), by transfer  [display gamma 2.2; IEC 61966-2-1 (sRGB)]
 // keeps HDR values (clamped to, NaN to 0).
 fn encode_color(c: vec3<f32>, transfer: u32) -> vec3<f32> {
     switch transfer {

@@ -150,7 +150,7 @@ fn energy_compensation(f0: vec3<f32>, e: f32) -> vec3<f32> {
 }
 
 // DFG LUT coordinate: texel centres at (i + 0.5) / N, so with linear filtering and
-// (n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge  [SPEC.md LUT layout]
+// (n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge  [docs/SPEC.md LUT layout]
 // clamp-to-edge the coordinate is (n.v, r).
 fn dfg_lut_uv(n_dot_v: f32, roughness: f32) -> vec2<f32> {
     return vec2<f32>(saturate(n_dot_v), saturate(roughness));

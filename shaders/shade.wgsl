@@ -71,7 +71,7 @@ fn shade_indirect(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect
 }
 
 // Linear colour for display: tonemap, then encode_color.
-// encode_color(tonemap(rgb, tonemapper), transfer)  [the seed renderer (Uncharted 2, gamma 2.2)]
+// encode_color(tonemap(rgb, tonemapper), transfer)  [Hable 2010 (Uncharted 2); display gamma 2.2]
 fn display_color(rgb: vec3<f32>, tonemapper: u32, transfer: u32) -> vec3<f32> {
     return encode_color(tonemap(rgb, tonemapper), transfer);
 }

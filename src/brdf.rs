@@ -1,7 +1,7 @@
 //! Microfacet and diffuse BRDF terms: GGX distribution, Smith geometry, Schlick Fresnel,
-//! Lambert and Burley diffuse, and the Cook-Torrance composition of the seed renderer.
+//! Lambert and Burley diffuse, and their Cook-Torrance composition [Karis 2013].
 //!
-//! Twin: `shaders/brdf.wgsl`. Conventions (SPEC.md): cosines arrive already computed and
+//! Twin: `shaders/brdf.wgsl`. Conventions (docs/SPEC.md): cosines arrive already computed and
 //! are clamped to `[0, 1]` (a no-op inside the domain); `alpha` is α = r², `roughness` is
 //! perceptual r. The raw terms are the exact formulas inside their domain; outside it each
 //! clamps as its documentation says, so that every finite input gives a finite result.
@@ -17,10 +17,10 @@ pub const ALPHA_FLOOR: f64 = 1e-8;
 /// finite where the exact value is +∞ (a cosine of 0).
 pub const COSINE_FLOOR: f64 = 1e-18;
 
-/// Shade-level clamp of perceptual roughness (SPEC.md): below it `f32` highlights alias.
+/// Shade-level clamp of perceptual roughness (docs/SPEC.md): below it `f32` highlights alias.
 pub const MIN_SHADE_ROUGHNESS: f64 = 0.045;
 
-/// Shade-level clamp of n·v (SPEC.md), against the 1/(n·v) of the specular lobe.
+/// Shade-level clamp of n·v (docs/SPEC.md), against the 1/(n·v) of the specular lobe.
 pub const MIN_SHADE_N_DOT_V: f64 = 1e-4;
 
 /// x⁵ by two squarings, exactly as the WGSL twin computes it.
@@ -303,7 +303,7 @@ catalogue! {
         albedo * (scatter(n_dot_l) * scatter(n_dot_v) * T::FRAC_1_PI)
     }
 
-    /// D · G / (4 n·v n·l) of the seed renderer's specular lobe, with the shade-level clamps:
+    /// D · G / (4 n·v n·l) of the Cook-Torrance specular lobe [Karis 2013], with the shade-level clamps:
     /// r to `[MIN_SHADE_ROUGHNESS, 1]`, n·v to `[MIN_SHADE_N_DOT_V, 1]`, n·l and n·h to `[0, 1]`.
     ///
     /// G / (4 n·v n·l) is computed as 1 / (4 (n·v (1 − k) + k)(n·l (1 − k) + k)), which equals
@@ -319,14 +319,14 @@ catalogue! {
         d_ggx(n_dot_h, r.alpha()) * vis
     }
 
-    /// Cook-Torrance specular D(α) · G_SchlickGGX(k_direct) · F / (4 n·v n·l), the model of the
-    /// seed renderer [Cook and Torrance 1982; Karis 2013].
+    /// Cook-Torrance specular with GGX, separable Schlick-GGX (k_direct) and Schlick's
+    /// Fresnel: the real-time model of Karis 2013, as LearnOpenGL teaches it.
     ///
     /// Shade-level: r is clamped to `[0.045, 1]`, n·v to `[1e-4, 1]`, the other cosines and f0 to
     /// `[0, 1]`. At n·l = 0 it returns the finite limit of the BRDF, not 0/0.
     #[entry(
         formula = "D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)",
-        source = "Cook and Torrance 1982; Karis 2013 (the seed renderer's model)",
+        source = "Cook and Torrance 1982; Karis 2013",
         tolerance = Tolerance::ulp(20.0),
     )]
     #[inline]
@@ -341,14 +341,14 @@ catalogue! {
         fresnel_schlick(f0, v_dot_h) * cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness)
     }
 
-    /// The seed renderer's metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
+    /// The metallic-roughness BRDF of Karis 2013: f0 = mix(0.04, albedo, metallic),
     /// kd = (1 − F)(1 − metallic), f = kd · albedo/π + Cook-Torrance specular.
     ///
     /// Shade-level: albedo and metallic are clamped to `[0, 1]`, and the specular lobe clamps as
     /// [`specular_cook_torrance`].
     #[entry(
         formula = "f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular",
-        source = "Karis 2013 (the seed renderer's model)",
+        source = "Karis 2013",
         tolerance = Tolerance::ulp(16.0),
     )]
     #[allow(clippy::too_many_arguments)]

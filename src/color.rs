@@ -8,7 +8,7 @@ use crate::catalogue::declare::catalogue;
 use crate::choice::choice;
 use crate::real::{Real, Vector3};
 
-/// The seed renderer's display gamma.
+/// The exponent of display gamma, the common approximation of the sRGB curve.
 pub const DISPLAY_GAMMA: f64 = 2.2;
 
 choice! {
@@ -26,10 +26,10 @@ choice! {
 catalogue! {
     module: Color;
 
-    /// Gamma decode, c^2.2 (the seed renderer's approximation of sRGB).
+    /// Gamma decode, c^2.2, the common approximation of the sRGB decode.
     #[entry(
         formula = "c^2.2",
-        source = "the seed renderer's display gamma",
+        source = "display gamma 2.2",
         tolerance = Tolerance::ulp(16.0),
         gpu_tolerance = Tolerance::ulp(48.0),
     )]
@@ -43,7 +43,7 @@ catalogue! {
     /// Gamma encode, c^(1/2.2), the inverse of [`gamma_to_linear`].
     #[entry(
         formula = "c^(1/2.2)",
-        source = "the seed renderer's display gamma",
+        source = "display gamma 2.2",
         tolerance = Tolerance::ulp(4.0),
         gpu_tolerance = Tolerance::ulp(16.0),
     )]
@@ -97,7 +97,7 @@ catalogue! {
     /// clamped to `[0, 1]` first, linear included.
     #[entry(
         formula = "per channel: gamma_to_linear | srgb_to_linear | saturate, by transfer",
-        source = "the seed renderer (gamma); IEC 61966-2-1 (sRGB)",
+        source = "display gamma 2.2; IEC 61966-2-1 (sRGB)",
         tolerance = Tolerance::ulp(12.0),
         gpu_tolerance = Tolerance::ulp(48.0),
     )]
@@ -118,7 +118,7 @@ catalogue! {
     /// `[0, RADIANCE_CAP]` (NaN to 0) so that HDR output stays HDR.
     #[entry(
         formula = "per channel: linear_to_gamma | linear_to_srgb | clamp(c, 0, 1e18), by transfer",
-        source = "the seed renderer (gamma); IEC 61966-2-1 (sRGB)",
+        source = "display gamma 2.2; IEC 61966-2-1 (sRGB)",
         tolerance = Tolerance::ulp(12.0),
         gpu_tolerance = Tolerance::ulp(16.0),
     )]

@@ -286,12 +286,12 @@ catalogue! {
         T::Vec3::splat(T::ONE) + f0.saturate() * (T::ONE / e - T::ONE)
     }
 
-    /// The texture coordinate of the DFG LUT for (n·v, r): SPEC.md's layout puts texel centres
+    /// The texture coordinate of the DFG LUT for (n·v, r): docs/SPEC.md's layout puts texel centres
     /// at (i + 0.5) / N, so with linear filtering and clamp-to-edge the coordinate is (n·v, r)
     /// itself, clamped to `[0, 1]`.
     #[entry(
         formula = "(n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge",
-        source = "SPEC.md LUT layout",
+        source = "docs/SPEC.md LUT layout",
         tolerance = Tolerance::ulp(0.0),
     )]
     #[inline]

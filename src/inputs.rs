@@ -213,7 +213,7 @@ pub fn grid(args: &[Arg], budget: usize) -> Batch {
     batch
 }
 
-/// Every combination of the arguments' in-domain edge cases (SPEC.md's table, within the
+/// Every combination of the arguments' in-domain edge cases (docs/SPEC.md's table, within the
 /// domain); a vector argument takes each edge value in all its components.
 pub fn edges(args: &[Arg]) -> Batch {
     let per_arg: Vec<Vec<f64>> = args

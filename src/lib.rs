@@ -23,3 +23,19 @@ pub mod tonemap;
 pub mod wgsl;
 
 pub use real::{Alpha, Real, Roughness, Vector2, Vector3};
+
+/// The longer pages of `docs/`, here so that docs.rs shows them and their examples are tested.
+pub mod guide {
+    #[doc = include_str!("../docs/SPEC.md")]
+    pub mod spec {}
+    #[doc = include_str!("../docs/conventions.md")]
+    pub mod conventions {}
+    #[doc = include_str!("../docs/parity.md")]
+    pub mod parity {}
+    #[doc = include_str!("../docs/ibl.md")]
+    pub mod ibl {}
+    #[doc = include_str!("../docs/pipeline.md")]
+    pub mod pipeline {}
+    #[doc = include_str!("../docs/cli.md")]
+    pub mod cli {}
+}

@@ -1,4 +1,4 @@
-//! The split-sum DFG lookup table in SPEC.md's layout, baked on the CPU in parallel.
+//! The split-sum DFG lookup table in docs/SPEC.md's layout, baked on the CPU in parallel.
 //!
 //! Texel (i, j) holds (scale, bias) at n·v = (i + 0.5)/N (columns) and perceptual roughness
 //! (j + 0.5)/N (rows; row 0 is roughness ≈ 0). Each texel is [`dfg`] in `f64` with

@@ -186,7 +186,7 @@ catalogue! {
     // inputs reached 6.5e-7 (aces-hill, gamma), far below an 8-bit step (2e-3).
     #[entry(
         formula = "encode_color(tonemap(rgb, tonemapper), transfer)",
-        source = "the seed renderer (Uncharted 2, gamma 2.2)",
+        source = "Hable 2010 (Uncharted 2); display gamma 2.2",
         tolerance = Tolerance::new(24.0, 1e-5),
         gpu_tolerance = Tolerance::new(48.0, 1e-5),
     )]

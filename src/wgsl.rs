@@ -3,7 +3,7 @@
 //! The shaders are plain WGSL without a preprocessor. WGSL has no imports, so a module that
 //! calls into another is composed after it: [`compose`] returns the requested modules and
 //! everything they depend on, each once, in dependency order. Every public function of a
-//! module has the name and argument order of its Rust twin (SPEC.md); private helpers and
+//! module has the name and argument order of its Rust twin (docs/SPEC.md); private helpers and
 //! constants carry a `refshade_` / `REFSHADE_` prefix so that they do not collide with the
 //! host renderer's own names.
 

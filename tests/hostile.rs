@@ -1,4 +1,4 @@
-//! SPEC.md's hostile inputs through every catalogue function, in both precisions: every
+//! docs/SPEC.md's hostile inputs through every catalogue function, in both precisions: every
 //! finite input gives a finite result, and no NaN-free input gives a NaN.
 
 use refshade::catalogue::{Precision, CATALOGUE};
@@ -48,7 +48,7 @@ fn hostile_inputs_give_finite_results() {
 
 #[test]
 fn hostile_table_covers_spec_values() {
-    // SPEC.md's table: roughness 0, 1e-4, 0.045, 1; cosines -1e-3, 0, 1e-6, 1, 1 + 1 ulp;
+    // docs/SPEC.md's table: roughness 0, 1e-4, 0.045, 1; cosines -1e-3, 0, 1e-6, 1, 1 + 1 ulp;
     // f0 of 0 and 1; NaN, ±∞, 1e30.
     use refshade::catalogue::Domain;
     for v in [0.0, 1e-4, 0.045, 1.0] {

@@ -1,5 +1,5 @@
 //! The DFG LUT baker: accuracy against independent quadrature at the default settings, and
-//! SPEC.md's layout (axes, texel centres, corners).
+//! docs/SPEC.md's layout (axes, texel centres, corners).
 
 mod common;
 

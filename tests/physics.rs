@@ -20,10 +20,10 @@ use refshade::{Alpha, Roughness};
 /// Allowance on a directional albedo for quadrature error.
 const QUADRATURE_TOLERANCE: f64 = 1e-6;
 
-/// The brightest base colour for which the seed renderer's metallic-roughness BRDF conserves
+/// The brightest base colour for which the metallic-roughness BRDF of Karis 2013 conserves
 /// energy from every direction. Its diffuse weight 1 − F(v·h) ignores how much the specular
 /// lobe took, so a white dielectric reflects up to 9.5% more than it receives near grazing
-/// (see `seed_model_overshoots_for_white_dielectrics_near_grazing`); at base colour 0.9 the
+/// (see `karis_model_overshoots_for_white_dielectrics_near_grazing`); at base colour 0.9 the
 /// excess is 2e-4. Real dielectrics stay below (fresh snow, the brightest, is about 0.9).
 const MAX_CONSERVING_BASE_COLOUR: f64 = 0.89;
 
@@ -45,7 +45,7 @@ fn direction(min_cos: f64) -> impl Strategy<Value = DVec3> {
     })
 }
 
-/// The cosines of a pair (v, l) about the normal z, in SPEC.md's names.
+/// The cosines of a pair (v, l) about the normal z, in docs/SPEC.md's names.
 fn cosines(v: DVec3, l: DVec3) -> (f64, f64, f64, f64) {
     let h = (v + l).normalize();
     (v.z, l.z, h.z, v.dot(h))
@@ -189,7 +189,7 @@ proptest! {
 #[test]
 fn metallic_roughness_brdf_conserves_energy_on_a_sweep_through_its_worst_cases() {
     // The random cases above, plus a deterministic sweep through grazing n·v, low roughness
-    // and dielectrics, where the seed model comes closest to 1.
+    // and dielectrics, where the model comes closest to 1.
     for n_dot_v in [0.02, 0.1, 0.175, 0.3, 0.5, 0.8, 1.0] {
         for r in [0.0f64, 0.1, 0.3, 0.6, 1.0] {
             for metallic in [0.0, 0.25, 1.0] {
@@ -216,8 +216,8 @@ fn metallic_roughness_brdf_conserves_energy_on_a_sweep_through_its_worst_cases()
 }
 
 #[test]
-fn seed_model_overshoots_for_white_dielectrics_near_grazing() {
-    // A known property of SPEC.md's model, pinned so that a change to it is noticed: the
+fn karis_model_overshoots_for_white_dielectrics_near_grazing() {
+    // A known property of docs/SPEC.md's model, pinned so that a change to it is noticed: the
     // worst case over n·v and r is n·v ≈ 0.175 at the smallest roughness.
     let albedo = |base: f64| {
         common::directional_albedo(0.175, 0.045 * 0.045, |c| {

@@ -72,7 +72,7 @@ proptest! {
     }
 
     #[test]
-    fn single_scattering_is_the_seed_renderers_ambient_term(
+    fn single_scattering_is_learnopengls_ambient_term(
         albedo in rgb(), metallic in unit(), roughness in unit(), n_dot_v in 0.001..=1.0f64,
         scale in unit(), bias in 0.0..0.2f64, pre in rgb(), irr in rgb(), occlusion in unit(),
     ) {

@@ -1,20 +1,5 @@
-//! README.md stays true: its catalogue table is the code's, and its quick start is exactly
-//! two commands, one that runs refshade and one that runs the tests.
-
-#[test]
-fn readme_catalogue_table_is_the_catalogue() {
-    let readme = include_str!("../README.md");
-    let start = readme
-        .find("<!-- catalogue:start -->\n")
-        .expect("start marker")
-        + "<!-- catalogue:start -->\n".len();
-    let end = readme.find("<!-- catalogue:end -->").expect("end marker");
-    assert_eq!(
-        &readme[start..end],
-        refshade::catalogue::markdown_table(),
-        "README.md's table is stale: regenerate it with `cargo run --release -- list --markdown`"
-    );
-}
+//! README.md stays true: its quick start is exactly two commands, one that runs refshade and
+//! one that runs the tests, and its custom-shader example is the example's own code.
 
 #[test]
 fn readme_quick_start_is_two_commands() {

@@ -1,4 +1,4 @@
-//! Every catalogue function against an independent f64 transcription of SPEC.md (naive
+//! Every catalogue function against an independent f64 transcription of docs/SPEC.md (naive
 //! closed forms, a digit-loop radical inverse, the GGX CDF, quadrature for DFG), through the
 //! same `Entry::eval` that `refshade eval` uses: f64 within 1e-11 relative, f32 within 2e-5
 //! relative (or the catalogue's absolute bound, for results near zero).
@@ -23,7 +23,7 @@ fn hable(x: f64) -> f64 {
     (x * (a * x + c * b) + d * e) / (x * (a * x + b) + d * f) - e / f
 }
 
-/// SPEC.md's shade-level clamps: perceptual roughness >= 0.045, n·v >= 1e-4.
+/// docs/SPEC.md's shade-level clamps: perceptual roughness >= 0.045, n·v >= 1e-4.
 fn cook_torrance(f0: f64, nv: f64, nl: f64, nh: f64, vh: f64, r: f64) -> f64 {
     let (r, nv) = (r.max(0.045), nv.max(1e-4));
     let k = (r + 1.0) * (r + 1.0) / 8.0;

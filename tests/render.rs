@@ -71,7 +71,7 @@ fn the_furnace_spheres_reflect_the_environment_within_two_percent() {
 
 #[test]
 fn without_multiple_scattering_the_furnace_shows_the_spheres() {
-    // The check above can fail: the seed's single-scattering split sum loses the energy of
+    // The check above can fail: the single-scattering split sum of Karis 2013 loses the energy of
     // rough metals (and the dielectric lobe's overshoot).
     let (worst, _) = furnace_worst(Scattering::Single);
     eprintln!("furnace, single scattering: worst {worst:.4}");

@@ -1,6 +1,6 @@
 //! The WGSL twins: every module parses and validates with naga, alone and composed; the
 //! catalogue, the Rust functions and the WGSL functions name the same set, with the same
-//! argument order and types; and the README's WGSL example compiles against the library.
+//! argument order and types; and the documented WGSL examples compile against the library.
 
 use naga::valid::{Capabilities, ValidationFlags, Validator};
 use refshade::catalogue::{Shape, CATALOGUE};
@@ -154,16 +154,20 @@ fn shapes_spell_their_wgsl_types() {
 }
 
 #[test]
-fn readme_wgsl_example_compiles_against_the_library() {
-    let readme = include_str!("../README.md");
-    let blocks: Vec<&str> = readme
-        .split("```wgsl\n")
-        .skip(1)
-        .map(|b| b.split("```").next().unwrap())
-        .collect();
-    assert!(!blocks.is_empty(), "README.md has a ```wgsl example");
-    for block in blocks {
-        validate("README example", &format!("{}\n{block}", wgsl::all()));
+fn documented_wgsl_examples_compile_against_the_library() {
+    for (page, text) in [
+        ("README.md", include_str!("../README.md")),
+        ("docs/pipeline.md", include_str!("../docs/pipeline.md")),
+    ] {
+        let blocks: Vec<&str> = text
+            .split("```wgsl\n")
+            .skip(1)
+            .map(|b| b.split("```").next().unwrap())
+            .collect();
+        assert!(!blocks.is_empty(), "{page} has a ```wgsl example");
+        for block in blocks {
+            validate(page, &format!("{}\n{block}", wgsl::all()));
+        }
     }
 }
 

@@ -40,7 +40,7 @@ enum Command {
     /// Exit status 0 when every function passes, 1 when any fails, 3 when `--require-gpu` is
     /// given and no adapter exists.
     Check(check::CheckArgs),
-    /// Bake the split-sum DFG LUT (SPEC.md's layout) to FILE: .csv, .exr (32-bit float
+    /// Bake the split-sum DFG LUT (docs/SPEC.md's layout) to FILE: .csv, .exr (32-bit float
     /// channels R = scale, G = bias) or .png (16-bit RGB: R scale, G bias, B 0).
     Lut(bake::LutArgs),
     /// Prefilter an HDR environment into GGX roughness levels and project its irradiance onto

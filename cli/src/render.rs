@@ -38,13 +38,13 @@ pub struct RenderArgs {
     /// (default: the scene's, none for furnace).
     #[arg(long)]
     tonemap: Option<String>,
-    /// Transfer of the authored colours: gamma (the seed's 2.2), srgb or linear.
+    /// Transfer of the authored colours: gamma (display gamma 2.2), srgb or linear.
     #[arg(long, default_value = "gamma")]
     transfer: String,
     /// Transfer of the output: gamma, srgb or linear.
     #[arg(long, default_value = "gamma")]
     output: String,
-    /// Indirect light with single scattering only (the seed renderer's split sum).
+    /// Indirect light with single scattering only (the split sum of Karis 2013).
     #[arg(long)]
     single_scatter: bool,
     /// The normal maps' green convention: opengl (+Y up, as glTF) or directx.

@@ -132,7 +132,7 @@ impl Domain {
         }
     }
 
-    /// The edge cases of this domain that lie inside it (SPEC.md's hostile table, in part).
+    /// The edge cases of this domain that lie inside it (docs/SPEC.md's hostile table, in part).
     pub fn edges(self) -> &'static [f64] {
         match self {
             Domain::Cosine => &[0.0, 1e-6, 0.5, 1.0],
@@ -212,7 +212,7 @@ impl Domain {
 /// One argument of a catalogue function.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Arg {
-    /// The argument's name, the same in Rust, WGSL and SPEC.md.
+    /// The argument's name, the same in Rust, WGSL and docs/SPEC.md.
     pub name: &'static str,
     /// Its type.
     pub shape: Shape,

@@ -68,7 +68,7 @@ impl Eval {
 /// One function of the catalogue.
 #[derive(Clone, Copy)]
 pub struct Entry {
-    /// The name in Rust, WGSL, SPEC.md and `refshade eval`.
+    /// The name in Rust, WGSL, docs/SPEC.md and `refshade eval`.
     pub name: &'static str,
     /// The module that holds it (`src/<module>.rs`, `shaders/<module>.wgsl`).
     pub module: Module,
@@ -76,7 +76,7 @@ pub struct Entry {
     pub args: &'static [Arg],
     /// Its result's type.
     pub output: Shape,
-    /// The formula, as SPEC.md writes it.
+    /// The formula, as docs/SPEC.md writes it.
     pub formula: &'static str,
     /// Where the formula comes from.
     pub source: &'static str,

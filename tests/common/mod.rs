@@ -1,5 +1,5 @@
 //! Test-only numerics: Gauss-Legendre quadrature, a hemisphere integrator in half-vector
-//! space, and naive f64 transcriptions of SPEC.md's formulas. None of it calls refshade, so
+//! space, and naive f64 transcriptions of docs/SPEC.md's formulas. None of it calls refshade, so
 //! that the references are independent of the code under test.
 #![allow(dead_code)]
 
@@ -131,7 +131,7 @@ pub fn directional_albedo_with(
     })
 }
 
-// ---- naive f64 transcriptions of SPEC.md ----
+// ---- naive f64 transcriptions of docs/SPEC.md ----
 
 pub fn d_ggx(n_dot_h: f64, alpha: f64) -> f64 {
     let a2 = alpha * alpha;
@@ -156,7 +156,7 @@ pub fn schlick(f0: f64, f90: f64, c: f64) -> f64 {
     f0 + (f90 - f0) * (1.0 - c).powi(5)
 }
 
-/// The converged split-sum DFG (scale, bias) of SPEC.md's two models, by quadrature.
+/// The converged split-sum DFG (scale, bias) of docs/SPEC.md's two models, by quadrature.
 pub fn dfg_quadrature(n_dot_v: f64, roughness: f64, height_correlated: bool) -> (f64, f64) {
     let alpha = roughness * roughness;
     let k = roughness * roughness / 2.0;
