@@ -36,6 +36,18 @@ fn d_ggx(n_dot_h: f32, alpha: f32) -> f32 {
     return a2 / (REFSHADE_PI * denom * denom);
 }
 
+// Charlie sheen distribution, sin^(1/alpha) of the half vector's angle: cloth's rim.
+// (2 + 1/α) sin^(1/α)(θ_h) / (2π), sin²θ_h = 1 − (n·h)²  [Estevez and Kulla 2017]
+// alpha is clamped to [0.045^2, 1]: the exponent 1/(2 alpha) amplifies the rounding of sin^2.
+fn d_charlie(n_dot_h: f32, alpha: f32) -> f32 {
+    let x = saturate(n_dot_h);
+    let floor = REFSHADE_MIN_SHADE_ROUGHNESS * REFSHADE_MIN_SHADE_ROUGHNESS;
+    let inv_alpha = 1.0 / clamp(alpha, floor, 1.0);
+    // sin^2 = (1 - n.h)(1 + n.h): exact near the peak of the GGX lobe, as in d_ggx.
+    let sin2 = (1.0 - x) * (1.0 + x);
+    return (2.0 + inv_alpha) * pow(sin2, 0.5 * inv_alpha) / (2.0 * REFSHADE_PI);
+}
+
 // Schlick-GGX masking: G1 = x / (x (1 - k) + k); 0 where x = k = 0.
 // x / (x (1 − k) + k)  [Schlick 1994; Karis 2013]
 fn g1_schlick_ggx(n_dot_x: f32, k: f32) -> f32 {

@@ -66,6 +66,37 @@ catalogue! {
         a2 / (T::PI * denom * denom)
     }
 
+    /// The Charlie sheen distribution, a lobe of sin^(1/α) θ_h that peaks where the half
+    /// vector lies in the tangent plane: the retro-reflective rim of cloth and velvet, as
+    /// glTF's KHR_materials_sheen uses it with α = (sheen roughness)².
+    ///
+    /// Normalised like a microfacet distribution, ∫ D cos θ_h dω = 1. sin² θ_h is evaluated as
+    /// (1 − n·h)(1 + n·h), as in [`d_ggx`]. n·h is clamped to `[0, 1]`, α to
+    /// `[MIN_SHADE_ROUGHNESS², 1]`: the exponent 1/(2α) multiplies the rounding of sin² θ_h,
+    /// so below that floor no useful `f32` bound holds (Filament clamps sheen roughness there
+    /// too).
+    // The bound: 1/(2α) ≤ 247 times the rounding of sin² θ_h (332 ulp measured); and 1e-30
+    // absolute, because sin^(1/α) underflows to a subnormal before the (2 + 1/α)/(2π) factor
+    // lifts D back above 1.2e-38, and GPUs flush that intermediate to zero. On a GPU, WGSL's
+    // pow (exp2(y log2 x)) meets the same amplification: 496 ulp on lavapipe, bound 1024.
+    #[entry(
+        formula = "(2 + 1/α) sin^(1/α)(θ_h) / (2π), sin²θ_h = 1 − (n·h)²",
+        source = "Estevez and Kulla 2017",
+        tolerance = Tolerance::new(512.0, 1e-30),
+        gpu_tolerance = Tolerance::new(1024.0, 1e-30),
+    )]
+    #[inline]
+    pub fn d_charlie<T: Real>(
+        #[Cosine] n_dot_h: T,
+        #[Alpha] alpha: Alpha<T>,
+    ) -> T {
+        let x = n_dot_h.saturate();
+        let floor = T::lit(MIN_SHADE_ROUGHNESS * MIN_SHADE_ROUGHNESS);
+        let inv_alpha = T::ONE / alpha.0.clamp_to(floor, T::ONE);
+        let sin2 = (T::ONE - x) * (T::ONE + x);
+        (T::lit(2.0) + inv_alpha) * sin2.powf(T::lit(0.5) * inv_alpha) / (T::lit(2.0) * T::PI)
+    }
+
     /// Schlick's approximation of the Smith masking term for GGX.
     ///
     /// G1 = x / (x (1 − k) + k), with x = n·x clamped to `[0, 1]` and k to `[0, 1]`. Returns 0

@@ -68,6 +68,12 @@ fn tonemap(c: &[f64], code: u32) -> Vec<f64> {
 fn references() -> Vec<(&'static str, Reference)> {
     vec![
         ("d_ggx", |r, _| vec![d_ggx(r[0], r[1])]),
+        ("d_charlie", |r, _| {
+            // Estevez and Kulla 2017, eq. 2, in sin θ itself; α floored at 0.045² (documented).
+            let inv_alpha = 1.0 / r[1].max(0.045 * 0.045);
+            let sin_theta = (1.0 - r[0] * r[0]).sqrt();
+            vec![(2.0 + inv_alpha) * sin_theta.powf(inv_alpha) / (2.0 * PI)]
+        }),
         ("g1_schlick_ggx", |r, _| vec![g1_schlick(r[0], r[1])]),
         ("g_smith_schlick_ggx", |r, _| {
             vec![g1_schlick(r[0], r[2]) * g1_schlick(r[1], r[2])]
