@@ -333,3 +333,58 @@ pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
     }
     batch
 }
+
+/// What to run: how many inputs, from which seed, on which stages.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Input rows per function (grid, edges and random; the hostile table comes on top).
+    pub count: usize,
+    /// Seed of the random inputs.
+    pub seed: u64,
+    /// Also run the fragment-stage path.
+    pub fragment: bool,
+    /// Sample counts (`samples` options) are capped at this during GPU runs, so that a
+    /// million rows of `dfg` stay cheap; the code path is the same.
+    pub max_samples: u32,
+}
+
+impl Default for Plan {
+    fn default() -> Self {
+        Plan {
+            count: 1_000_000,
+            seed: 0x5EED,
+            fragment: false,
+            max_samples: 16,
+        }
+    }
+}
+
+/// The inputs of a plan: a grid over a quarter of the rows, the edge cases, and seeded
+/// random rows for the rest; then the hostile table (checked for finiteness only).
+pub fn plan_inputs(args: &[Arg], plan: &Plan) -> (Batch, Batch) {
+    let mut batch = grid(args, plan.count / 4);
+    batch.extend(&edges(args));
+    let rest = plan.count.saturating_sub(batch.len());
+    batch.extend(&random(args, plan.seed, rest));
+    let mut hostile = hostile(args, plan.seed ^ 0xBAD, 2000);
+    for b in [&mut batch, &mut hostile] {
+        cap_samples(args, b, plan.max_samples);
+    }
+    (batch, hostile)
+}
+
+fn cap_samples(args: &[Arg], batch: &mut Batch, max: u32) {
+    let uint_domains: Vec<_> = args
+        .iter()
+        .filter(|a| a.shape == Shape::Uint)
+        .map(|a| a.domain)
+        .collect();
+    if batch.uint_slots == 0 {
+        return;
+    }
+    for (k, u) in batch.uints.iter_mut().enumerate() {
+        if uint_domains[k % batch.uint_slots] == Domain::SampleCount {
+            *u = (*u).clamp(1, max.max(1));
+        }
+    }
+}

@@ -18,9 +18,11 @@ pub mod measure;
 pub mod normal;
 pub mod real;
 pub mod render;
+pub mod report;
 pub mod shade;
 pub mod tonemap;
 pub mod wgsl;
+pub mod wrapper;
 
 pub use real::{Alpha, Real, Roughness, Vector2, Vector3};
 

@@ -86,22 +86,78 @@ impl Stats {
     }
 }
 
-/// Evaluates `entry` in `f32` and in `f64` on every row of `batch` and measures the first
-/// against the second with the entry's tolerance.
+/// The statistics of `entry`'s `f32` evaluation against its `f64` reference over `batch`.
 pub fn cpu_f32(entry: &Entry, batch: &Batch) -> Result<Stats, InputError> {
-    let mut stats = Stats::default();
+    if batch.real_slots != entry.real_slots() || batch.uint_slots != entry.uint_slots() {
+        return Err(InputError::Slots {
+            function: entry.name,
+            reals: (entry.real_slots(), batch.real_slots),
+            uints: (entry.uint_slots(), batch.uint_slots),
+        });
+    }
+    let (reference, values) = evaluate(entry, batch);
     let n = entry.output.len();
-    let mut reals32 = Vec::with_capacity(batch.real_slots);
+    let mut stats = Stats::default();
+    let mut widened = vec![0.0; n];
     for i in 0..batch.len() {
-        let (reals, uints) = batch.row(i);
-        reals32.clear();
-        reals32.extend(reals.iter().map(|x| *x as f32));
-        let value = entry.eval_slices::<f32>(&reals32, uints)?;
-        let reference = entry.eval_slices::<f64>(reals, uints)?;
-        let value: Vec<f64> = value[..n].iter().map(|x| *x as f64).collect();
-        stats.add(i, &value, &reference[..n], &entry.tolerance);
+        for (w, v) in widened.iter_mut().zip(&values[i * n..(i + 1) * n]) {
+            *w = *v as f64;
+        }
+        stats.add(
+            i,
+            &widened,
+            &reference[i * n..(i + 1) * n],
+            &entry.tolerance,
+        );
     }
     Ok(stats)
+}
+
+/// The `f64` reference (flattened) and the CPU `f32` results of `entry` on every row of
+/// `batch`, computed on every available core: the one CPU evaluation that the accuracy test,
+/// `refshade check` and the GPU harness share. Panics if the rows do not fit the entry.
+pub fn evaluate(entry: &Entry, batch: &Batch) -> (Vec<f64>, Vec<f32>) {
+    let os = entry.output.len();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let per_thread = batch.len().div_ceil(threads).max(1);
+    let parts: Vec<(Vec<f64>, Vec<f32>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..batch.len())
+            .step_by(per_thread)
+            .map(|first| {
+                scope.spawn(move || {
+                    let rows = first..batch.len().min(first + per_thread);
+                    let mut reference = Vec::with_capacity(rows.len() * os);
+                    let mut cpu = Vec::with_capacity(rows.len() * os);
+                    let mut reals32 = Vec::new();
+                    for i in rows {
+                        let (r, u) = batch.row(i);
+                        reals32.clear();
+                        reals32.extend(r.iter().map(|x| *x as f32));
+                        let want = entry.eval_slices::<f64>(r, u).expect("rows fit the entry");
+                        let got = entry
+                            .eval_slices::<f32>(&reals32, u)
+                            .expect("rows fit the entry");
+                        reference.extend_from_slice(&want[..os]);
+                        cpu.extend_from_slice(&got[..os]);
+                    }
+                    (reference, cpu)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a reference thread panicked"))
+            .collect()
+    });
+    let (mut reference, mut cpu) = (
+        Vec::with_capacity(batch.len() * os),
+        Vec::with_capacity(batch.len() * os),
+    );
+    for (r, c) in parts {
+        reference.extend(r);
+        cpu.extend(c);
+    }
+    (reference, cpu)
 }
 
 #[cfg(test)]

@@ -214,3 +214,23 @@ fn wgsl_headers_carry_the_declared_formula_and_source() {
         );
     }
 }
+
+#[test]
+fn every_harness_wrapper_validates_without_an_adapter() {
+    use refshade::inputs::{plan_inputs, Plan};
+    use refshade::wrapper::{compute_wrapper, fragment_wrapper, literal_wrapper, Signature};
+    let plan = Plan {
+        count: 64,
+        ..Plan::default()
+    };
+    for entry in CATALOGUE {
+        let library = wgsl::compose(&[entry.module]);
+        let sig = Signature::of(entry);
+        validate(entry.name, &compute_wrapper(&library, &sig));
+        validate(entry.name, &fragment_wrapper(&library, &sig));
+        let (batch, _) = plan_inputs(entry.args, &plan);
+        let (source, kept) = literal_wrapper(&library, &sig, &batch);
+        assert!(!kept.is_empty(), "{}: no literal rows", entry.name);
+        validate(entry.name, &source);
+    }
+}

@@ -3,9 +3,11 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
+use crate::device::{self, Gpu};
 use clap::Args;
 use refshade::catalogue::{self, CATALOGUE};
-use refshade::gpu::{self, ErrorReport, FunctionReport, Gpu, Plan};
+use refshade::inputs::{plan_inputs, Plan};
+use refshade::report::{cpu_report, ErrorReport, FunctionReport};
 use serde_json::{json, Value};
 
 /// The functions that also run through the fragment stage by default.
@@ -42,7 +44,11 @@ fn fail(message: String) -> ExitCode {
 }
 
 pub fn run(args: &CheckArgs) -> ExitCode {
-    let backends = match args.backend.as_deref().map(|b| (b, gpu::parse_backend(b))) {
+    let backends = match args
+        .backend
+        .as_deref()
+        .map(|b| (b, device::parse_backend(b)))
+    {
         None => None,
         Some((_, Some(b))) => Some(b),
         Some((name, None)) => {
@@ -86,9 +92,9 @@ pub fn run(args: &CheckArgs) -> ExitCode {
         let report = match &device {
             Some(g) => g.check_entry(entry, &plan),
             None => {
-                let (batch, _) = gpu::plan_inputs(entry.args, &plan);
-                let (reference, cpu) = gpu::cpu_results(entry, &batch);
-                Ok(gpu::cpu_report(entry, &batch, &reference, &cpu))
+                let (batch, _) = plan_inputs(entry.args, &plan);
+                let (reference, cpu) = refshade::measure::evaluate(entry, &batch);
+                Ok(cpu_report(entry, &batch, &reference, &cpu))
             }
         };
         match report {

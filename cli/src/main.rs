@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 mod bake;
 mod check;
+mod device;
 mod render;
 
 use clap::{Parser, Subcommand};

@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+use crate::device::{self, Gpu};
 use clap::Args;
 use refshade::choice::Choice;
-use refshade::gpu::{self, Gpu};
 use refshade::render::{self, EnvironmentSettings, Image, SCENES};
 use refshade::shade::Scattering;
 use serde_json::json;
@@ -137,7 +137,7 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
     }
     let backends = match args.backend.as_deref() {
         None => None,
-        Some(b) => Some(gpu::parse_backend(b).ok_or_else(|| {
+        Some(b) => Some(device::parse_backend(b).ok_or_else(|| {
             Usage(format!(
                 "unknown backend '{b}'; expected one of vulkan, gl, metal, dx12"
             ))

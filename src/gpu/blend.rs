@@ -75,36 +75,44 @@ impl Gpu {
             dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
             operation: wgpu::BlendOperation::Add,
         };
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let error = |e| GpuError::Run(format!("blend: {e}"));
         let pipeline = |blend| self.full_screen_pipeline("refshade blend", &module, format, blend);
-        let opaque = pipeline(None);
-        let over = pipeline(Some(wgpu::BlendState { color, alpha }));
+        let (opaque, over) = self
+            .scoped(|| {
+                (
+                    pipeline(None),
+                    pipeline(Some(wgpu::BlendState { color, alpha })),
+                )
+            })
+            .map_err(error)?;
         let count = src.len() as u32;
         let height = count.div_ceil(BLEND_WIDTH);
         let params = self.params(count, BLEND_WIDTH);
-        let layers = [(&opaque, dst), (&over, src)].map(|(p, texels)| {
-            let buffer = self.storage("refshade blend colors", bytemuck::cast_slice(texels));
-            let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: None,
-                layout: &p.get_bind_group_layout(0),
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: params.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: buffer.as_entire_binding(),
-                    },
-                ],
-            });
-            (p, bind)
-        });
+        let layers = self
+            .scoped(|| {
+                [(&opaque, dst), (&over, src)].map(|(p, texels)| {
+                    let buffer =
+                        self.storage("refshade blend colors", bytemuck::cast_slice(texels));
+                    let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                        label: None,
+                        layout: &p.get_bind_group_layout(0),
+                        entries: &[
+                            wgpu::BindGroupEntry {
+                                binding: 0,
+                                resource: params.as_entire_binding(),
+                            },
+                            wgpu::BindGroupEntry {
+                                binding: 1,
+                                resource: buffer.as_entire_binding(),
+                            },
+                        ],
+                    });
+                    (p, bind)
+                })
+            })
+            .map_err(error)?;
         let draws: Vec<(&wgpu::RenderPipeline, &wgpu::BindGroup)> =
             layers.iter().map(|(p, b)| (*p, b)).collect();
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Run(format!("blend: {e}")));
-        }
         let words = self.draw_and_read(format, BLEND_WIDTH, height, 8, &draws)?;
         let halves: &[u16] = bytemuck::cast_slice(&words);
         Ok(halves

@@ -222,23 +222,28 @@ impl Gpu {
             binding: 5,
             resource: output.as_entire_binding(),
         });
-        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("refshade render"),
-            layout: &pipeline.get_bind_group_layout(0),
-            entries: &entries,
-        });
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        {
-            let mut pass = encoder.begin_compute_pass(&Default::default());
-            pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(width.div_ceil(8) as u32, height.div_ceil(8) as u32, 1);
-        }
-        encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Run(format!("render: {e}")));
-        }
+        let encoder = self
+            .scoped(|| {
+                let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("refshade render"),
+                    layout: &pipeline.get_bind_group_layout(0),
+                    entries: &entries,
+                });
+                let mut encoder = self.device.create_command_encoder(&Default::default());
+                {
+                    let mut pass = encoder.begin_compute_pass(&Default::default());
+                    pass.set_pipeline(&pipeline);
+                    pass.set_bind_group(0, &bind, &[]);
+                    pass.dispatch_workgroups(
+                        width.div_ceil(8) as u32,
+                        height.div_ceil(8) as u32,
+                        1,
+                    );
+                }
+                encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
+                encoder
+            })
+            .map_err(|e| GpuError::Run(format!("render: {e}")))?;
         let values = self.read_back(encoder, &staging)?;
         let seconds = start.elapsed().as_secs_f64();
         let pixels = values
