@@ -31,6 +31,13 @@ fn hdr_input<T: Real>(x: T) -> T {
     x.clamp_to(T::ZERO, T::lit(HDR_CAP))
 }
 
+/// Khronos PBR Neutral's F90, the reflectance of IoR 1.5 [Khronos PBR Neutral specification].
+pub const PBR_NEUTRAL_F90: f64 = 0.04;
+/// Khronos PBR Neutral's start of compression, Ks = 0.8 − F90.
+pub const PBR_NEUTRAL_START: f64 = 0.8 - PBR_NEUTRAL_F90;
+/// Khronos PBR Neutral's desaturation speed Kd.
+pub const PBR_NEUTRAL_DESATURATION: f64 = 0.15;
+
 choice! {
     /// A tone mapper of [`tonemap`], in the order of the WGSL `tonemapper` codes.
     pub enum Tonemapper (past the last: Identity) {
@@ -192,12 +199,6 @@ catalogue! {
         let x = x.clamp_to(T::ZERO, w);
         (x * (T::ONE + x / (w * w)) / (T::ONE + x)).min(T::ONE)
     }
-
-    /// Khronos PBR Neutral's parameters: F90 of IoR 1.5, start of compression Ks = 0.8 − F90,
-    /// desaturation speed Kd [Khronos PBR Neutral specification].
-    const PBR_NEUTRAL_F90: f64 = 0.04;
-    const PBR_NEUTRAL_START: f64 = 0.8 - PBR_NEUTRAL_F90;
-    const PBR_NEUTRAL_DESATURATION: f64 = 0.15;
 
     /// The Khronos PBR Neutral tone mapper, as its specification writes it: an offset f from
     /// the smallest channel, then above peak Ks the compressed peak p_n and a blend towards

@@ -234,3 +234,75 @@ fn every_harness_wrapper_validates_without_an_adapter() {
         validate(entry.name, &source);
     }
 }
+
+/// The value of a WGSL constant, as naga's constant evaluation leaves it, and `rust` in the
+/// same type (an `f32` literal is the Rust value rounded to `f32`).
+fn constant_values(module: &naga::Module, c: &naga::Constant, rust: f64) -> (f64, f64) {
+    match module.global_expressions[c.init] {
+        naga::Expression::Literal(naga::Literal::F32(x)) => (f64::from(x), f64::from(rust as f32)),
+        naga::Expression::Literal(naga::Literal::U32(x)) => (f64::from(x), rust),
+        ref other => panic!("{:?} is not a literal: {other:?}", c.name),
+    }
+}
+
+#[test]
+fn wgsl_constants_are_the_rust_constants() {
+    use refshade::{brdf, ibl, light, render, tonemap};
+    // Each REFSHADE_* constant of the WGSL and the Rust value it mirrors, rounded to f32 as
+    // the WGSL literal is.
+    let mirrored: &[(&str, f64)] = &[
+        ("REFSHADE_PI", std::f64::consts::PI),
+        ("REFSHADE_FRAC_1_PI", std::f64::consts::FRAC_1_PI),
+        ("REFSHADE_TWO_PI", 2.0 * std::f64::consts::PI),
+        ("REFSHADE_ALPHA_FLOOR", brdf::ALPHA_FLOOR),
+        ("REFSHADE_COSINE_FLOOR", brdf::COSINE_FLOOR),
+        ("REFSHADE_MIN_SHADE_ROUGHNESS", brdf::MIN_SHADE_ROUGHNESS),
+        ("REFSHADE_MIN_SHADE_N_DOT_V", brdf::MIN_SHADE_N_DOT_V),
+        ("REFSHADE_RADIANCE_CAP", ibl::RADIANCE_CAP),
+        ("REFSHADE_HDR_CAP", tonemap::HDR_CAP),
+        ("REFSHADE_PBR_NEUTRAL_F90", tonemap::PBR_NEUTRAL_F90),
+        ("REFSHADE_PBR_NEUTRAL_START", tonemap::PBR_NEUTRAL_START),
+        (
+            "REFSHADE_PBR_NEUTRAL_DESATURATION",
+            tonemap::PBR_NEUTRAL_DESATURATION,
+        ),
+        ("REFSHADE_MAX_LIGHTS", light::MAX_LIGHTS as f64),
+        ("REFSHADE_MAX_TRANSPARENT", render::MAX_TRANSPARENT as f64),
+    ];
+    let module = validate("render kernel", &wgsl::render_kernel());
+    let mut seen = Vec::new();
+    for (_, c) in module.constants.iter() {
+        let Some(name) = c.name.as_deref().filter(|n| n.starts_with("REFSHADE_")) else {
+            continue;
+        };
+        let Some((_, rust)) = mirrored.iter().find(|(n, _)| *n == name) else {
+            panic!("{name} mirrors no Rust constant: add it to this table");
+        };
+        let (wgsl_value, rust_value) = constant_values(&module, c, *rust);
+        assert_eq!(wgsl_value, rust_value, "{name}");
+        seen.push(name.to_string());
+    }
+    for (name, _) in mirrored {
+        assert!(seen.iter().any(|n| n == name), "{name} is not in the WGSL");
+    }
+    // The light list's array length is the same constant.
+    let (_, list) = module
+        .types
+        .iter()
+        .find(|(_, t)| t.name.as_deref() == Some("LightList"))
+        .expect("LightList");
+    let naga::TypeInner::Struct { members, .. } = &list.inner else {
+        panic!("LightList is not a struct")
+    };
+    let lights = members
+        .iter()
+        .find(|m| m.name.as_deref() == Some("lights"))
+        .unwrap();
+    match module.types[lights.ty].inner {
+        naga::TypeInner::Array {
+            size: naga::ArraySize::Constant(n),
+            ..
+        } => assert_eq!(n.get() as usize, light::MAX_LIGHTS, "LightList.lights"),
+        ref other => panic!("LightList.lights: {other:?}"),
+    }
+}

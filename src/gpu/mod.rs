@@ -21,6 +21,7 @@ pub use wgpu::Backends;
 mod blend;
 mod check;
 mod device;
+mod layout;
 mod render;
 mod run;
 

@@ -4,101 +4,93 @@ use std::time::Instant;
 
 use wgpu::util::DeviceExt;
 
+use bytemuck::Zeroable;
+
+use super::layout::{
+    GpuFrame, GpuLight, GpuLightList, GpuMaterialFactors, GpuObject, GpuShadeOptions,
+};
 use super::{Gpu, GpuError};
 use crate::light::{PunctualLight, MAX_LIGHTS};
 use crate::render::{scene_draw_order, validate, Environment, Image, Scene, View};
 
-/// A buffer's contents as 32-bit words, filled in the order of a WGSL struct's fields.
-#[derive(Default)]
-struct Words(Vec<u32>);
-
-impl Words {
-    fn f(&mut self, x: f32) -> &mut Self {
-        self.0.push(x.to_bits());
-        self
-    }
-    fn u(&mut self, x: u32) -> &mut Self {
-        self.0.push(x);
-        self
-    }
-    fn i(&mut self, x: i32) -> &mut Self {
-        self.0.push(x as u32);
-        self
-    }
-    fn v3(&mut self, v: [f32; 3]) -> &mut Self {
-        self.f(v[0]).f(v[1]).f(v[2])
-    }
-    fn v4(&mut self, v: [f32; 4]) -> &mut Self {
-        self.f(v[0]).f(v[1]).f(v[2]).f(v[3])
-    }
-    fn bytes(&self) -> &[u8] {
-        bytemuck::cast_slice(&self.0)
-    }
-}
-
 /// `Frame` of render.wgsl.
-fn frame_words(scene: &Scene, env: &Environment, view: &View) -> Words {
-    let mut w = Words::default();
+fn frame(scene: &Scene, env: &Environment, view: &View) -> GpuFrame {
     let o = &scene.options;
-    w.v3(view.eye).u(view.width);
-    w.v3(view.forward).u(view.height);
-    w.v3(view.right).u(scene.spheres.len() as u32);
-    w.v3(view.up).u(env.levels.len() as u32);
-    w.u(o.transfer.code())
-        .u(o.scattering.code())
-        .u(o.tonemap.code())
-        .u(o.output.code());
-    w.u(scene.textures.len() as u32)
-        .u(scene.green.code())
-        .u(0)
-        .u(0);
-    for c in env.sh9 {
-        w.v3(c).f(0.0);
+    let mut sh = [[0.0; 4]; 9];
+    for (slot, c) in sh.iter_mut().zip(env.sh9) {
+        *slot = [c[0], c[1], c[2], 0.0];
     }
-    w
+    GpuFrame {
+        eye: view.eye,
+        width: view.width,
+        forward: view.forward,
+        height: view.height,
+        right: view.right,
+        object_count: scene.spheres.len() as u32,
+        up: view.up,
+        level_count: env.levels.len() as u32,
+        options: GpuShadeOptions {
+            transfer: o.transfer.code(),
+            multiscatter: o.scattering.code(),
+            tonemap: o.tonemap.code(),
+            output: o.output.code(),
+        },
+        first_env_grid: scene.textures.len() as u32,
+        green: scene.green.code(),
+        sh,
+        ..GpuFrame::default()
+    }
 }
 
 /// `LightList` of light.wgsl: the count, then every slot (unused ones zero).
-fn light_words(lights: &[PunctualLight<f32>]) -> Words {
-    let mut w = Words::default();
+fn light_list(lights: &[PunctualLight<f32>]) -> GpuLightList {
+    let mut list = GpuLightList::zeroed();
     let count = lights.len().min(MAX_LIGHTS);
-    w.u(count as u32).u(0).u(0).u(0);
-    for k in 0..MAX_LIGHTS {
-        match lights.get(k).filter(|_| k < count) {
-            Some(l) => {
-                w.v3(l.position.to_array()).u(l.kind.code());
-                w.v3(l.direction.to_array()).f(l.range);
-                w.v3(l.color.to_array()).f(l.intensity);
-                w.f(l.cos_outer).f(l.cos_inner).u(0).u(0);
-            }
-            None => {
-                w.0.extend([0u32; 16]);
-            }
-        }
+    list.count = count as u32;
+    for (slot, l) in list.lights.iter_mut().zip(&lights[..count]) {
+        *slot = GpuLight {
+            position: l.position.to_array(),
+            kind: l.kind.code(),
+            direction: l.direction.to_array(),
+            range: l.range,
+            color: l.color.to_array(),
+            intensity: l.intensity,
+            cos_outer: l.cos_outer,
+            cos_inner: l.cos_inner,
+            _tail: [0; 2],
+        };
     }
-    w
+    list
 }
 
 /// `Object`s of render.wgsl, in draw order.
-fn object_words(scene: &Scene) -> Words {
-    let mut w = Words::default();
-    for i in scene_draw_order(scene) {
-        let s = &scene.spheres[i];
-        let f = &s.factors;
-        w.v3(s.center).f(s.radius);
-        w.v3(f.base_color.to_array()).f(f.base_alpha);
-        w.v3(f.emissive.to_array()).f(f.metallic);
-        w.f(f.roughness).f(f.emissive_strength).u(0).u(0);
-        let slot = s.maps.slots().map(|m| m.map_or(-1, |t| t as i32));
-        for k in slot {
-            w.i(k);
-        }
-        w.f(s.uv_scale[0])
-            .f(s.uv_scale[1])
-            .u(u32::from(s.transparent))
-            .u(0);
-    }
-    w
+fn objects(scene: &Scene) -> Vec<GpuObject> {
+    scene_draw_order(scene)
+        .into_iter()
+        .map(|i| {
+            let s = &scene.spheres[i];
+            let f = &s.factors;
+            let slot = s.maps.slots().map(|m| m.map_or(-1, |t| t as i32));
+            GpuObject {
+                center: s.center,
+                radius: s.radius,
+                factors: GpuMaterialFactors {
+                    base_color: f.base_color.to_array(),
+                    base_alpha: f.base_alpha,
+                    emissive: f.emissive.to_array(),
+                    metallic: f.metallic,
+                    roughness: f.roughness,
+                    emissive_strength: f.emissive_strength,
+                    _tail: [0; 2],
+                },
+                maps0: [slot[0], slot[1], slot[2], slot[3]],
+                maps1: [slot[4], slot[5], slot[6], slot[7]],
+                uv_scale: s.uv_scale,
+                transparent: u32::from(s.transparent),
+                _pad: 0,
+            }
+        })
+        .collect()
 }
 
 /// Edge bits of render.wgsl's `grids`: the axis clamps to the edge (else it repeats).
@@ -107,17 +99,12 @@ const CLAMP_Y: u32 = 2;
 
 /// Every grid the kernel reads, in render.wgsl's order (the textures, the environment's
 /// levels, the LUT): their texels concatenated, and (offset, width, height, edges) of each.
-fn grids(scene: &Scene, env: &Environment) -> (Words, Words) {
-    let (mut texels, mut info) = (Words::default(), Words::default());
+fn grids(scene: &Scene, env: &Environment) -> (Vec<[f32; 4]>, Vec<[u32; 4]>) {
+    let (mut texels, mut info) = (Vec::new(), Vec::new());
     let mut add =
         |width: usize, height: usize, edges: u32, data: &mut dyn Iterator<Item = [f32; 4]>| {
-            info.u((texels.0.len() / 4) as u32)
-                .u(width as u32)
-                .u(height as u32)
-                .u(edges);
-            for t in data {
-                texels.v4(t);
-            }
+            info.push([texels.len() as u32, width as u32, height as u32, edges]);
+            texels.extend(data);
         };
     for t in &scene.textures {
         add(t.width, t.height, 0, &mut t.texels.iter().copied());
@@ -180,21 +167,27 @@ impl Gpu {
         };
         let start = Instant::now();
         let view = View::new(&scene.camera, width as u32, height as u32);
-        let uniform = |label: &str, w: &Words| {
+        let uniform = |label: &str, bytes: &[u8]| {
             self.device
                 .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some(label),
-                    contents: w.bytes(),
+                    contents: bytes,
                     usage: wgpu::BufferUsages::UNIFORM,
                 })
         };
-        let frame = uniform("refshade frame", &frame_words(scene, env, &view));
-        let lights = uniform("refshade lights", &light_words(&scene.lights));
-        let objects = self.storage("refshade objects", object_words(scene).bytes());
+        let frame = uniform(
+            "refshade frame",
+            bytemuck::bytes_of(&frame(scene, env, &view)),
+        );
+        let lights = uniform(
+            "refshade lights",
+            bytemuck::bytes_of(&light_list(&scene.lights)),
+        );
+        let objects = self.storage("refshade objects", bytemuck::cast_slice(&objects(scene)));
         let (texels, grid_info) = grids(scene, env);
         let buffers = [
-            self.storage("refshade texels", texels.bytes()),
-            self.storage("refshade grids", grid_info.bytes()),
+            self.storage("refshade texels", bytemuck::cast_slice(&texels)),
+            self.storage("refshade grids", bytemuck::cast_slice(&grid_info)),
         ];
         let size = (width * height * 16) as u64;
         let (output, staging) = self.output_buffers(size);

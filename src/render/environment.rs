@@ -1,0 +1,105 @@
+//! The environment, prepared once: GGX-prefiltered equirectangular levels, SH9 irradiance
+//! and the DFG LUT.
+
+use super::*;
+use crate::env::{self, Equirect, Source};
+use crate::ibl::DfgModel;
+use crate::lut::DfgLut;
+
+/// How the environment is prepared.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EnvironmentSettings {
+    /// Cube face size of level 0 (each level halves it).
+    pub size: usize,
+    /// Prefiltered levels, roughness 0 to 1 ([`roughness_to_lod`]).
+    pub levels: usize,
+    /// GGX samples per prefiltered texel.
+    pub samples: u32,
+    /// The DFG model of the LUT.
+    pub lut_model: DfgModel,
+    /// LUT side.
+    pub lut_size: usize,
+    /// Samples per LUT texel.
+    pub lut_samples: u32,
+}
+
+impl Default for EnvironmentSettings {
+    fn default() -> Self {
+        EnvironmentSettings {
+            size: 128,
+            levels: 6,
+            samples: env::PREFILTER_DEFAULT_SAMPLES,
+            lut_model: DfgModel::SchlickGgx,
+            lut_size: 32,
+            lut_samples: 4096,
+        }
+    }
+}
+
+/// One equirectangular level of a prepared environment inside [`Environment::texels`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Level {
+    /// First texel.
+    pub offset: usize,
+    /// Texels across.
+    pub width: usize,
+    /// Texels down.
+    pub height: usize,
+}
+
+/// An environment ready to shade with: GGX-prefiltered equirectangular levels (level 0 the
+/// environment itself, also the sky), SH9 irradiance, and the DFG LUT.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    /// The levels, roughness `level / (levels − 1)`.
+    pub levels: Vec<Level>,
+    /// Every level's linear RGB texels (A unused), level after level.
+    pub texels: Vec<[f32; 4]>,
+    /// Nine SH coefficients of radiance.
+    pub sh9: [[f32; 3]; 9],
+    /// LUT side.
+    pub lut_size: usize,
+    /// LUT texels (scale, bias), row 0 roughness ≈ 0.
+    pub lut: Vec<[f32; 2]>,
+}
+
+/// Prefilters `source` into an [`Environment`].
+pub fn prepare_environment(
+    source: &Source,
+    settings: &EnvironmentSettings,
+) -> Result<Environment, RenderError> {
+    if !(1..=MAX_ENV_SIZE).contains(&settings.size) || !settings.size.is_power_of_two() {
+        return Err(RenderError::Setting(format!(
+            "environment size must be a power of two in [1, {MAX_ENV_SIZE}], got {}",
+            settings.size
+        )));
+    }
+    let cube = source.to_cube(settings.size);
+    let cubes = env::prefilter(&cube, settings.levels, settings.samples, &|_| {})
+        .map_err(RenderError::Env)?;
+    let (mut levels, mut texels) = (Vec::new(), Vec::new());
+    for c in &cubes {
+        let e = Equirect::from_cube(c, (4 * c.size).max(8));
+        levels.push(Level {
+            offset: texels.len(),
+            width: e.width,
+            height: e.height,
+        });
+        texels.extend(e.pixels.iter().map(|p| [p[0], p[1], p[2], 0.0]));
+    }
+    let sh = env::project_sh9(&cube);
+    let lut = DfgLut::bake(
+        settings.lut_model,
+        settings.lut_size,
+        settings.lut_samples,
+        &|_| {},
+    )
+    .map_err(RenderError::Lut)?;
+    Ok(Environment {
+        levels,
+        texels,
+        sh9: sh.map(|c| c.map(|x| x as f32)),
+        lut_size: lut.size,
+        lut: lut.texels.iter().map(|t| t.map(|x| x as f32)).collect(),
+    })
+}

@@ -1,0 +1,74 @@
+//! A small renderer of analytic scenes, to prove the shading model on whole images: each pixel
+//! is intersected with spheres, textured, shaded by [`shade_fragment`] and blended, on the CPU
+//! here and on a GPU by `shaders/render.wgsl` (its twin, run by `refshade::gpu`).
+//!
+//! Geometry is intersected per pixel on both sides, so that a comparison measures shading, not
+//! rasterisation. Texture and environment reads are bilinear, written out the same way on both
+//! sides (a + (b − a) t, which returns a constant map's value exactly). The environment is
+//! prefiltered once ([`prepare_environment`]) into equirectangular levels, its irradiance
+//! projected to nine SH coefficients, and the DFG LUT baked; CPU and GPU read the same texels.
+//! Transparent objects are drawn after the opaque ones, back to front ([`draw_order`]), each
+//! blended over what lies behind it with [`blend_over`] when it passes the depth test of the
+//! opaque objects, as a rasteriser with depth writes off would.
+//!
+//! The scene description is in `scene`, the environment's preparation in `environment`, the
+//! per-pixel trace and shading in `trace`, the comparison of two renders in `compare`, and the
+//! built-in scenes, as data, in `scenes`.
+
+use std::fmt;
+
+use crate::env::EnvError;
+use crate::lut::LutError;
+
+mod compare;
+mod environment;
+mod scene;
+mod scenes;
+mod trace;
+
+pub use compare::{compare, difference_image, Comparison, Image, PSNR_IDENTICAL};
+pub use environment::{prepare_environment, Environment, EnvironmentSettings, Level};
+pub use scene::{
+    scene_draw_order, validate, Camera, Maps, Scene, Sphere, Texture, View, MAP_NAMES,
+    NEUTRAL_TEXELS,
+};
+pub use scenes::{builtin_scene, GRID_METALLIC, GRID_ROUGHNESS};
+pub use trace::render_cpu;
+
+/// The built-in scenes, by `--scene` name.
+pub const SCENES: &[&str] = &["grid", "textured", "furnace"];
+
+/// The largest image side the renderer takes: 2048² RGBA f32 pixels are 64 MiB, half the
+/// storage-buffer binding that every wgpu adapter offers.
+pub const MAX_SIZE: usize = 2048;
+
+/// The most transparent objects a scene may hold: the GPU kernel collects a pixel's
+/// transparent hits into a list this long before it shades them.
+pub const MAX_TRANSPARENT: usize = 8;
+
+/// The largest environment cube face [`prepare_environment`] takes: level 0 becomes a
+/// 2048 × 1024 equirectangular image, 32 MiB of RGBA f32.
+pub const MAX_ENV_SIZE: usize = 512;
+
+/// Why a render could not be made.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum RenderError {
+    /// The environment could not be read or prefiltered.
+    Env(EnvError),
+    /// The DFG LUT could not be baked.
+    Lut(LutError),
+    /// A size or setting is out of range.
+    Setting(String),
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RenderError::Env(e) => write!(f, "{e}"),
+            RenderError::Lut(e) => write!(f, "{e}"),
+            RenderError::Setting(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for RenderError {}
