@@ -37,10 +37,16 @@ pub enum EnvError {
         /// The decoder's reason.
         reason: String,
     },
-    /// An environment specification that is neither `builtin`, `uniform:R,G,B` nor a file.
+    /// An environment specification that is neither `builtin`, `uniform:R,G,B` with three
+    /// finite numbers ≥ 0, nor a file.
     Spec(String),
-    /// A size or level count out of range.
-    Size(String),
+    /// A prefilter level count outside `[1, 16]`, or no samples.
+    Levels {
+        /// The levels asked for.
+        levels: usize,
+        /// The samples per texel asked for.
+        samples: u32,
+    },
 }
 
 impl fmt::Display for EnvError {
@@ -53,8 +59,14 @@ impl fmt::Display for EnvError {
                 f,
                 "environment {path} is not a valid .hdr or .exr image: {reason}"
             ),
-            EnvError::Spec(s) => write!(f, "{s}"),
-            EnvError::Size(s) => write!(f, "{s}"),
+            EnvError::Spec(spec) => write!(
+                f,
+                "expected uniform:R,G,B with three finite numbers >= 0, got '{spec}'"
+            ),
+            EnvError::Levels { levels, samples } => write!(
+                f,
+                "levels must be in [1, 16] and samples at least 1, got {levels} and {samples}"
+            ),
         }
     }
 }
@@ -401,9 +413,7 @@ impl Source {
             .collect();
         Some(match parts.as_slice() {
             [Some(r), Some(g), Some(b)] => Ok(Source::Uniform([*r, *g, *b])),
-            _ => Err(EnvError::Spec(format!(
-                "expected uniform:R,G,B with three finite numbers >= 0, got '{spec}'"
-            ))),
+            _ => Err(EnvError::Spec(spec.to_string())),
         })
     }
 }
@@ -473,9 +483,7 @@ pub fn prefilter(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Cube>, EnvError> {
     if levels == 0 || levels > 16 || samples == 0 {
-        return Err(EnvError::Size(format!(
-            "levels must be in [1, 16] and samples at least 1, got {levels} and {samples}"
-        )));
+        return Err(EnvError::Levels { levels, samples });
     }
     let mut mips = vec![env.clone()];
     while mips.last().unwrap().size > 1 {

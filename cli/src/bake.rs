@@ -2,12 +2,13 @@
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use clap::Args;
 use refshade::ibl::DfgModel;
 use refshade::lut::{DfgLut, LUT_DEFAULT_SAMPLES};
 
-use crate::Usage;
+use crate::CliError;
 
 #[derive(Args)]
 pub struct LutArgs {
@@ -45,11 +46,11 @@ fn extension(path: &Path) -> String {
         .to_ascii_lowercase()
 }
 
-pub fn lut(args: &LutArgs) -> Result<(), Usage> {
+pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
     let model: DfgModel = crate::render::choice(&args.model, "model")?;
     let format = extension(&args.out);
     if !["csv", "exr", "png"].contains(&format.as_str()) {
-        return Err(Usage(format!(
+        return Err(CliError::Usage(format!(
             "unknown output format '{}'; expected a .csv, .exr or .png file",
             args.out.display()
         )));
@@ -59,8 +60,7 @@ pub fn lut(args: &LutArgs) -> Result<(), Usage> {
         args.size,
         args.samples,
         &progress(args.size, "lut rows"),
-    )
-    .map_err(|e| Usage(e.to_string()))?;
+    )?;
     let n = lut.size as u32;
     let written = match format.as_str() {
         "csv" => std::fs::write(&args.out, lut.to_csv()).map_err(|e| e.to_string()),
@@ -87,7 +87,8 @@ pub fn lut(args: &LutArgs) -> Result<(), Usage> {
             image.save(&args.out).map_err(|e| e.to_string())
         }
     };
-    written.map_err(|e| Usage(format!("cannot write {}: {e}", args.out.display())))
+    written.map_err(|e| CliError::Usage(format!("cannot write {}: {e}", args.out.display())))?;
+    Ok(ExitCode::SUCCESS)
 }
 
 #[derive(Args)]
@@ -112,28 +113,26 @@ pub struct PrefilterArgs {
     json: bool,
 }
 
-pub fn source(spec: &str) -> Result<refshade::env::Source, Usage> {
+pub fn source(spec: &str) -> Result<refshade::env::Source, CliError> {
     match refshade::env::Source::parse(spec) {
-        Some(parsed) => parsed.map_err(|e| Usage(e.to_string())),
-        None => refshade::env::load(Path::new(spec))
-            .map(refshade::env::Source::Image)
-            .map_err(|e| Usage(e.to_string())),
+        Some(parsed) => Ok(parsed?),
+        None => Ok(refshade::env::load(Path::new(spec)).map(refshade::env::Source::Image)?),
     }
 }
 
-fn write_cube(cube: &refshade::env::Cube, path: &Path) -> Result<(), Usage> {
+fn write_cube(cube: &refshade::env::Cube, path: &Path) -> Result<(), CliError> {
     let n = cube.size as u32;
     let image = image::Rgb32FImage::from_fn(n, 6 * n, |x, y| {
         image::Rgb(cube.faces[(y / n) as usize][((y % n) * n + x) as usize])
     });
     image
         .save(path)
-        .map_err(|e| Usage(format!("cannot write {}: {e}", path.display())))
+        .map_err(|e| CliError::Usage(format!("cannot write {}: {e}", path.display())))
 }
 
-pub fn prefilter(args: &PrefilterArgs) -> Result<(), Usage> {
+pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
     if args.size == 0 || args.size > 4096 {
-        return Err(Usage(format!(
+        return Err(CliError::Usage(format!(
             "--size must be in [1, 4096], got {}",
             args.size
         )));
@@ -146,20 +145,19 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<(), Usage> {
         args.levels,
         args.samples,
         &progress(total, "prefiltered texels"),
-    )
-    .map_err(|e| Usage(e.to_string()))?;
+    )?;
     let sh = refshade::env::project_sh9(&levels[0]);
     let up =
         refshade::env::sh9_irradiance_at(&sh, glam::DVec3::Y).map(|e| e / std::f64::consts::PI);
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir)
-            .map_err(|e| Usage(format!("cannot create {}: {e}", dir.display())))?;
+            .map_err(|e| CliError::Usage(format!("cannot create {}: {e}", dir.display())))?;
         for (l, level) in levels.iter().enumerate() {
             write_cube(level, &dir.join(format!("level_{l}.exr")))?;
         }
         let sh_json = serde_json::json!({"order": "L00, L1-1, L10, L11, L2-2, L2-1, L20, L21, L22", "sh9": sh});
         std::fs::write(dir.join("sh9.json"), sh_json.to_string()).map_err(|e| {
-            Usage(format!(
+            CliError::Usage(format!(
                 "cannot write {}: {e}",
                 dir.join("sh9.json").display()
             ))
@@ -197,5 +195,5 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<(), Usage> {
         }
         println!("diffuse_up {up:?}");
     }
-    Ok(())
+    Ok(ExitCode::SUCCESS)
 }

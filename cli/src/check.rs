@@ -4,6 +4,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use crate::device::{self, Gpu};
+use crate::CliError;
 use clap::Args;
 use refshade::catalogue::{self, CATALOGUE};
 use refshade::inputs::{plan_inputs, Plan};
@@ -38,12 +39,7 @@ pub struct CheckArgs {
     only: Vec<String>,
 }
 
-fn fail(message: String) -> ExitCode {
-    eprintln!("refshade: {message}");
-    ExitCode::from(2)
-}
-
-pub fn run(args: &CheckArgs) -> ExitCode {
+pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     let backends = match args
         .backend
         .as_deref()
@@ -52,25 +48,20 @@ pub fn run(args: &CheckArgs) -> ExitCode {
         None => None,
         Some((_, Some(b))) => Some(b),
         Some((name, None)) => {
-            return fail(format!(
+            return Err(CliError::Usage(format!(
                 "unknown backend '{name}'; expected one of vulkan, gl, metal, dx12"
-            ))
+            )))
         }
     };
     for name in &args.only {
-        if let Err(e) = catalogue::find(name) {
-            return fail(e.to_string());
-        }
+        catalogue::find(name)?;
     }
     if args.count == 0 {
-        return fail("--count must be at least 1".into());
+        return Err(CliError::Usage("--count must be at least 1".into()));
     }
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
-        Err(e) if args.require_gpu => {
-            eprintln!("refshade: {e}");
-            return ExitCode::from(3);
-        }
+        Err(e) if args.require_gpu => return Err(CliError::NoAdapter(e.to_string())),
         Err(e) => {
             eprintln!("refshade: {e}; checking the CPU f32 evaluation alone");
             None
@@ -112,11 +103,11 @@ pub fn run(args: &CheckArgs) -> ExitCode {
     } else {
         print_table(device.as_ref(), args.seed, &reports, &errors, elapsed);
     }
-    if pass {
+    Ok(if pass {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
-    }
+    })
 }
 
 fn error_json(e: &ErrorReport) -> Value {

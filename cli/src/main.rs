@@ -7,10 +7,13 @@ use std::process::ExitCode;
 mod bake;
 mod check;
 mod device;
+mod error;
 mod render;
 
+use error::CliError;
+
 use clap::{Parser, Subcommand};
-use refshade::catalogue::{self, Entry, InputError, Precision};
+use refshade::catalogue::{self, Entry, Precision};
 
 #[derive(Parser)]
 #[command(
@@ -62,15 +65,6 @@ enum Command {
     },
 }
 
-/// A failure that ends the command: exit status 2 and this one-line message.
-pub(crate) struct Usage(pub(crate) String);
-
-impl From<InputError> for Usage {
-    fn from(e: InputError) -> Self {
-        Usage(e.to_string())
-    }
-}
-
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -86,7 +80,9 @@ fn main() -> ExitCode {
                     | clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
             ) =>
         {
-            eprintln!("refshade: expected a command, eval or list (see `refshade --help`)");
+            eprintln!(
+                "refshade: expected a command: eval, check, lut, prefilter, render or list (see `refshade --help`)"
+            );
             return ExitCode::from(2);
         }
         Err(e) => {
@@ -102,10 +98,10 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Eval { words } => eval(&words),
-        Command::Check(args) => return check::run(&args),
+        Command::Check(args) => check::run(&args),
         Command::Lut(args) => bake::lut(&args),
         Command::Prefilter(args) => bake::prefilter(&args),
-        Command::Render(args) => return render::run(&args),
+        Command::Render(args) => render::run(&args),
         Command::List { markdown } => {
             print!(
                 "{}",
@@ -115,21 +111,19 @@ fn main() -> ExitCode {
                     catalogue::listing()
                 }
             );
-            Ok(())
+            Ok(ExitCode::SUCCESS)
         }
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(Usage(message)) => {
-            eprintln!("refshade: {message}");
-            ExitCode::from(2)
-        }
-    }
+    // The one place where a failure becomes its line and exit status.
+    result.unwrap_or_else(|e| {
+        eprintln!("refshade: {e}");
+        e.exit_code()
+    })
 }
 
 /// The words after `eval`: NAME, positional arguments, `--f64` and the entry's options, in
 /// any order (options take the next word, or `--option=value`).
-fn eval(words: &[String]) -> Result<(), Usage> {
+fn eval(words: &[String]) -> Result<ExitCode, CliError> {
     let mut reference = false;
     let mut name = None;
     let mut positional = Vec::new();
@@ -142,9 +136,9 @@ fn eval(words: &[String]) -> Result<(), Usage> {
             let (key, value) = match option.split_once('=') {
                 Some((k, v)) => (k, v),
                 None => {
-                    let value = words
-                        .next()
-                        .ok_or_else(|| Usage(format!("option --{option} needs a value")))?;
+                    let value = words.next().ok_or_else(|| {
+                        CliError::Usage(format!("option --{option} needs a value"))
+                    })?;
                     (option, value.as_str())
                 }
             };
@@ -155,8 +149,9 @@ fn eval(words: &[String]) -> Result<(), Usage> {
             positional.push(word.as_str());
         }
     }
-    let name =
-        name.ok_or_else(|| Usage("eval needs a function name (see `refshade list`)".into()))?;
+    let name = name.ok_or_else(|| {
+        CliError::Usage("eval needs a function name (see `refshade list`)".into())
+    })?;
     let entry = catalogue::find(name)?;
     let line = if reference {
         format_results::<f64>(entry, &positional, &options, 17)?
@@ -164,7 +159,7 @@ fn eval(words: &[String]) -> Result<(), Usage> {
         format_results::<f32>(entry, &positional, &options, 9)?
     };
     println!("{line}");
-    Ok(())
+    Ok(ExitCode::SUCCESS)
 }
 
 fn format_results<T: Precision>(
@@ -172,7 +167,7 @@ fn format_results<T: Precision>(
     positional: &[&str],
     options: &[(&str, &str)],
     digits: usize,
-) -> Result<String, Usage> {
+) -> Result<String, CliError> {
     let inputs = entry.parse::<T>(positional, options)?;
     let out = entry.eval(&inputs)?;
     Ok(out

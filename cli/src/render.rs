@@ -12,7 +12,7 @@ use refshade::render::{self, EnvironmentSettings, Image, SCENES};
 use refshade::shade::Scattering;
 use serde_json::json;
 
-use crate::Usage;
+use crate::CliError;
 
 /// The bounds `--compare` holds the GPU image to: PSNR in dB and the largest 8-bit step.
 pub const PSNR_BOUND_DB: f64 = 45.0;
@@ -69,21 +69,21 @@ pub struct RenderArgs {
 }
 
 /// The variant named `word`, or the one-line message that lists the names.
-pub fn choice<C: Choice>(word: &str, what: &str) -> Result<C, Usage> {
+pub fn choice<C: Choice>(word: &str, what: &str) -> Result<C, CliError> {
     C::from_name(word).ok_or_else(|| {
-        Usage(format!(
+        CliError::Usage(format!(
             "unknown {what} '{word}'; expected one of {}",
             C::NAMES.join(", ")
         ))
     })
 }
 
-fn write_png(image: &Image, path: &Path) -> Result<(), Usage> {
+fn write_png(image: &Image, path: &Path) -> Result<(), CliError> {
     if !path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"))
     {
-        return Err(Usage(format!(
+        return Err(CliError::Usage(format!(
             "{}: the output must be a .png",
             path.display()
         )));
@@ -95,29 +95,19 @@ fn write_png(image: &Image, path: &Path) -> Result<(), Usage> {
         image.height as u32,
         image::ExtendedColorType::Rgb8,
     )
-    .map_err(|e| Usage(format!("{}: {e}", path.display())))
+    .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))
 }
 
-pub fn run(args: &RenderArgs) -> ExitCode {
-    match render_command(args) {
-        Ok(code) => code,
-        Err(Usage(message)) => {
-            eprintln!("refshade: {message}");
-            ExitCode::from(2)
-        }
-    }
-}
-
-fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
+pub fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
     let mut scene = render::builtin_scene(&args.scene).ok_or_else(|| {
-        Usage(format!(
+        CliError::Usage(format!(
             "unknown scene '{}'; expected one of {}",
             args.scene,
             SCENES.join(", ")
         ))
     })?;
     if !(1..=render::MAX_SIZE).contains(&args.size) {
-        return Err(Usage(format!(
+        return Err(CliError::Usage(format!(
             "--size must be in [1, {}], got {}",
             render::MAX_SIZE,
             args.size
@@ -138,7 +128,7 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
     let backends = match args.backend.as_deref() {
         None => None,
         Some(b) => Some(device::parse_backend(b).ok_or_else(|| {
-            Usage(format!(
+            CliError::Usage(format!(
                 "unknown backend '{b}'; expected one of vulkan, gl, metal, dx12"
             ))
         })?),
@@ -149,25 +139,20 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
     let device = if want_gpu {
         match Gpu::new(backends) {
             Ok(d) => Some(d),
-            Err(e) => {
-                eprintln!("refshade: {e}");
-                return Ok(ExitCode::from(3));
-            }
+            Err(e) => return Err(CliError::NoAdapter(e.to_string())),
         }
     } else {
         None
     };
     let start = Instant::now();
-    let env = render::prepare_environment(&scene.env, &EnvironmentSettings::default())
-        .map_err(|e| Usage(e.to_string()))?;
+    let env = render::prepare_environment(&scene.env, &EnvironmentSettings::default())?;
     let prepare_ms = start.elapsed().as_secs_f64() * 1e3;
     let (width, height) = (args.size, args.size);
 
     let mut cpu = None;
     if want_cpu {
         let start = Instant::now();
-        let image = render::render_cpu::<f32>(&scene, &env, width, height)
-            .map_err(|e| Usage(e.to_string()))?;
+        let image = render::render_cpu::<f32>(&scene, &env, width, height)?;
         cpu = Some((image, start.elapsed().as_secs_f64() * 1e3));
     }
     let mut gpu_result = None;
@@ -177,7 +162,7 @@ fn render_command(args: &RenderArgs) -> Result<ExitCode, Usage> {
         adapter = json!({"name": a.name, "backend": a.backend, "driver": a.driver});
         let (image, seconds) = device
             .render(&scene, &env, width, height)
-            .map_err(|e| Usage(e.to_string()))?;
+            .map_err(|e| CliError::Gpu(e.to_string()))?;
         gpu_result = Some((image, seconds * 1e3));
     }
     let shown = gpu_result

@@ -184,7 +184,10 @@ fn bad_input_exits_2_with_one_line_that_names_what_was_expected() {
         (&["eval"], "eval needs a function name"),
         (&["frobnicate"], "unrecognized subcommand 'frobnicate'"),
         (&["list", "--bogus"], "unexpected argument '--bogus'"),
-        (&[], "expected a command, eval or list"),
+        (
+            &[],
+            "expected a command: eval, check, lut, prefilter, render or list",
+        ),
     ];
     for (args, expected) in cases {
         let out = refshade(args);

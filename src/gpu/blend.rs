@@ -52,12 +52,10 @@ impl Gpu {
         premultiplied: bool,
     ) -> Result<Vec<[f32; 4]>, GpuError> {
         if src.len() != dst.len() || src.is_empty() || src.len() > super::CHUNK_ROWS {
-            return Err(GpuError::Run(format!(
-                "blend: src and dst must have the same length in [1, {}], got {} and {}",
-                super::CHUNK_ROWS,
-                src.len(),
-                dst.len()
-            )));
+            return Err(GpuError::BlendLengths {
+                src: src.len(),
+                dst: dst.len(),
+            });
         }
         let format = wgpu::TextureFormat::Rgba16Float;
         let module = self.module("blend", BLEND_SHADER)?;
@@ -75,7 +73,10 @@ impl Gpu {
             dst_factor: wgpu::BlendFactor::OneMinusSrcAlpha,
             operation: wgpu::BlendOperation::Add,
         };
-        let error = |e| GpuError::Run(format!("blend: {e}"));
+        let error = |e: wgpu::Error| GpuError::Pass {
+            what: "blend",
+            message: e.to_string(),
+        };
         let pipeline = |blend| self.full_screen_pipeline("refshade blend", &module, format, blend);
         let (opaque, over) = self
             .scoped(|| {

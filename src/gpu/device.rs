@@ -137,13 +137,13 @@ impl Gpu {
                 submission_index: None,
                 timeout: None,
             })
-            .map_err(|e| GpuError::Run(format!("waiting for the GPU: {e}")))?;
+            .map_err(|e| GpuError::ReadBack(format!("waiting for the GPU: {e}")))?;
         rx.recv()
-            .map_err(|e| GpuError::Run(format!("read-back: {e}")))?
-            .map_err(|e| GpuError::Run(format!("read-back: {e}")))?;
+            .map_err(|e| GpuError::ReadBack(e.to_string()))?
+            .map_err(|e| GpuError::ReadBack(e.to_string()))?;
         let data = staging
             .get_mapped_range(..)
-            .map_err(|e| GpuError::Run(format!("read-back: {e}")))?;
+            .map_err(|e| GpuError::ReadBack(e.to_string()))?;
         let values = bytemuck::cast_slice::<u8, f32>(&data).to_vec();
         drop(data);
         staging.unmap();

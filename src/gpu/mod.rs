@@ -51,8 +51,36 @@ pub enum GpuError {
         /// The compiler's message.
         message: String,
     },
-    /// The batch does not fit the signature, or the results could not be read back.
-    Run(String),
+    /// A batch whose slots per row are not those of the function's signature.
+    BatchMismatch {
+        /// The function.
+        function: String,
+    },
+    /// A fragment target outside 1 to 4096 texels on a side.
+    TargetSize {
+        /// The width asked for.
+        width: u32,
+        /// The height asked for.
+        height: u32,
+    },
+    /// Blend inputs of different lengths, none, or more than [`CHUNK_ROWS`].
+    BlendLengths {
+        /// Source texels.
+        src: usize,
+        /// Destination texels.
+        dst: usize,
+    },
+    /// The scene, its environment or the size cannot be rendered.
+    Render(crate::render::RenderError),
+    /// wgpu refused a pass (`what`: blend or render) after its pipeline was built.
+    Pass {
+        /// The pass.
+        what: &'static str,
+        /// wgpu's message.
+        message: String,
+    },
+    /// The results could not be read back from the device.
+    ReadBack(String),
 }
 
 impl fmt::Display for GpuError {
@@ -67,7 +95,20 @@ impl fmt::Display for GpuError {
             GpuError::Shader { function, message } => {
                 write!(f, "the shader for {function} failed: {message}")
             }
-            GpuError::Run(m) => write!(f, "{m}"),
+            GpuError::BatchMismatch { function } => {
+                write!(f, "the batch does not fit the signature of {function}")
+            }
+            GpuError::TargetSize { width, height } => write!(
+                f,
+                "fragment target must be 1 to 4096 texels on a side, got {width} x {height}"
+            ),
+            GpuError::BlendLengths { src, dst } => write!(
+                f,
+                "blend: src and dst must have the same length in [1, {CHUNK_ROWS}], got {src} and {dst}"
+            ),
+            GpuError::Render(e) => write!(f, "{e}"),
+            GpuError::Pass { what, message } => write!(f, "{what}: {message}"),
+            GpuError::ReadBack(m) => write!(f, "read-back: {m}"),
         }
     }
 }

@@ -149,12 +149,12 @@ impl Gpu {
         width: usize,
         height: usize,
     ) -> Result<(Image, f64), GpuError> {
-        validate(scene, env, width, height).map_err(|e| GpuError::Run(e.to_string()))?;
+        validate(scene, env, width, height).map_err(GpuError::Render)?;
         let pipeline = {
             let mut cached = self
                 .render_pipeline
                 .lock()
-                .map_err(|_| GpuError::Run("the render pipeline's lock is poisoned".into()))?;
+                .map_err(|_| GpuError::ReadBack("the render pipeline's lock is poisoned".into()))?;
             match &*cached {
                 Some((s, p)) if s == source => p.clone(),
                 _ => {
@@ -236,7 +236,10 @@ impl Gpu {
                 encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
                 encoder
             })
-            .map_err(|e| GpuError::Run(format!("render: {e}")))?;
+            .map_err(|e| GpuError::Pass {
+                what: "render",
+                message: e.to_string(),
+            })?;
         let values = self.read_back(encoder, &staging)?;
         let seconds = start.elapsed().as_secs_f64();
         let pixels = values

@@ -63,10 +63,9 @@ impl Gpu {
 
     pub(super) fn check_batch(&self, sig: &Signature, batch: &Batch) -> Result<(), GpuError> {
         if batch.real_slots != sig.real_slots() || batch.uint_slots != sig.uint_slots() {
-            return Err(GpuError::Run(format!(
-                "the batch does not fit the signature of {}",
-                sig.name
-            )));
+            return Err(GpuError::BatchMismatch {
+                function: sig.name.clone(),
+            });
         }
         Ok(())
     }
@@ -205,9 +204,7 @@ impl Gpu {
         height: u32,
     ) -> Result<Vec<[f32; 4]>, GpuError> {
         if !(1..=4096).contains(&width) || !(1..=4096).contains(&height) {
-            return Err(GpuError::Run(format!(
-                "fragment target must be 1 to 4096 texels on a side, got {width} x {height}"
-            )));
+            return Err(GpuError::TargetSize { width, height });
         }
         let module = self.module(
             "fragment shader",

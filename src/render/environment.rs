@@ -69,10 +69,7 @@ pub fn prepare_environment(
     settings: &EnvironmentSettings,
 ) -> Result<Environment, RenderError> {
     if !(1..=MAX_ENV_SIZE).contains(&settings.size) || !settings.size.is_power_of_two() {
-        return Err(RenderError::Setting(format!(
-            "environment size must be a power of two in [1, {MAX_ENV_SIZE}], got {}",
-            settings.size
-        )));
+        return Err(RenderError::EnvironmentSize(settings.size));
     }
     let cube = source.to_cube(settings.size);
     let cubes = env::prefilter(&cube, settings.levels, settings.samples, &|_| {})

@@ -57,8 +57,34 @@ pub enum RenderError {
     Env(EnvError),
     /// The DFG LUT could not be baked.
     Lut(LutError),
-    /// A size or setting is out of range.
-    Setting(String),
+    /// The image's width or height is 0 or past [`MAX_SIZE`].
+    ImageSize {
+        /// The width asked for.
+        width: usize,
+        /// The height asked for.
+        height: usize,
+    },
+    /// The environment's cube face is not a power of two in `[1, MAX_ENV_SIZE]`.
+    EnvironmentSize(usize),
+    /// The camera has a non-finite position, eye = target, up along the view, or a field of
+    /// view outside (0°, 180°).
+    Camera,
+    /// A prepared environment whose levels or LUT do not fit its texels.
+    Environment,
+    /// More transparent spheres than [`MAX_TRANSPARENT`].
+    TooManyTransparent(usize),
+    /// A sphere whose radius is not finite and positive.
+    Radius {
+        /// The sphere's index.
+        sphere: usize,
+    },
+    /// A sphere whose map names a texture that is missing or empty.
+    Texture {
+        /// The sphere's index.
+        sphere: usize,
+        /// The texture's index.
+        texture: usize,
+    },
 }
 
 impl fmt::Display for RenderError {
@@ -66,7 +92,31 @@ impl fmt::Display for RenderError {
         match self {
             RenderError::Env(e) => write!(f, "{e}"),
             RenderError::Lut(e) => write!(f, "{e}"),
-            RenderError::Setting(m) => write!(f, "{m}"),
+            RenderError::ImageSize { width, height } => write!(
+                f,
+                "image size must be in [1, {MAX_SIZE}], got {width} x {height}"
+            ),
+            RenderError::EnvironmentSize(size) => write!(
+                f,
+                "environment size must be a power of two in [1, {MAX_ENV_SIZE}], got {size}"
+            ),
+            RenderError::Camera => f.write_str(
+                "the camera needs finite eye, target and up, eye != target, up not along the \
+                 view, and a field of view in (0, 180) degrees",
+            ),
+            RenderError::Environment => {
+                f.write_str("the environment's levels or LUT do not fit its texels")
+            }
+            RenderError::TooManyTransparent(n) => {
+                write!(f, "at most {MAX_TRANSPARENT} transparent spheres, got {n}")
+            }
+            RenderError::Radius { sphere } => {
+                write!(f, "sphere {sphere}: radius must be finite and > 0")
+            }
+            RenderError::Texture { sphere, texture } => write!(
+                f,
+                "sphere {sphere}: map texture {texture} is missing or empty"
+            ),
         }
     }
 }

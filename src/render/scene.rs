@@ -236,9 +236,7 @@ pub fn validate(
     height: usize,
 ) -> Result<(), RenderError> {
     if !(1..=MAX_SIZE).contains(&width) || !(1..=MAX_SIZE).contains(&height) {
-        return Err(RenderError::Setting(format!(
-            "image size must be in [1, {MAX_SIZE}], got {width} x {height}"
-        )));
+        return Err(RenderError::ImageSize { width, height });
     }
     let c = &scene.camera;
     let v = |a: [f32; 3]| DVec3::from_array(a.map(f64::from));
@@ -252,32 +250,22 @@ pub fn validate(
         || view.cross(v(c.up)).length() <= 1e-9 * view.length() * v(c.up).length()
         || !(c.fov_y_degrees > 0.0 && c.fov_y_degrees < 180.0)
     {
-        return Err(RenderError::Setting(
-            "the camera needs finite eye, target and up, eye != target, up not along the \
-             view, and a field of view in (0, 180) degrees"
-                .into(),
-        ));
+        return Err(RenderError::Camera);
     }
     let levels_fit = !env.levels.is_empty()
         && env.levels.iter().all(|l| {
             l.width > 0 && l.height > 0 && l.offset + l.width * l.height <= env.texels.len()
         });
     if !levels_fit || env.lut_size == 0 || env.lut.len() != env.lut_size * env.lut_size {
-        return Err(RenderError::Setting(
-            "the environment's levels or LUT do not fit its texels".into(),
-        ));
+        return Err(RenderError::Environment);
     }
     let transparent = scene.spheres.iter().filter(|s| s.transparent).count();
     if transparent > MAX_TRANSPARENT {
-        return Err(RenderError::Setting(format!(
-            "at most {MAX_TRANSPARENT} transparent spheres, got {transparent}"
-        )));
+        return Err(RenderError::TooManyTransparent(transparent));
     }
     for (i, s) in scene.spheres.iter().enumerate() {
         if !(s.radius > 0.0 && s.radius.is_finite()) {
-            return Err(RenderError::Setting(format!(
-                "sphere {i}: radius must be finite and > 0"
-            )));
+            return Err(RenderError::Radius { sphere: i });
         }
         for t in s.maps.slots().into_iter().flatten() {
             let ok = scene
@@ -285,9 +273,10 @@ pub fn validate(
                 .get(t)
                 .is_some_and(|t| t.width > 0 && t.height > 0);
             if !ok {
-                return Err(RenderError::Setting(format!(
-                    "sphere {i}: map texture {t} is missing or empty"
-                )));
+                return Err(RenderError::Texture {
+                    sphere: i,
+                    texture: t,
+                });
             }
         }
     }
