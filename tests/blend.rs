@@ -1,6 +1,7 @@
 //! The blend equations against the fixed-function blend equation of a render pipeline, and
 //! the draw order of transparent objects.
 
+use approx::assert_abs_diff_eq;
 use glam::DVec3;
 use proptest::prelude::*;
 use refshade::blend::{blend_over, blend_over_alpha, blend_premultiplied, draw_order, DrawItem};
@@ -29,7 +30,7 @@ proptest! {
         let out = blend_premultiplied::<f64>(premultiplied, a, dst);
         for c in 0..3 {
             let want = fixed_function(premultiplied[c], 1.0, dst[c], 1.0 - a);
-            prop_assert!((out[c] - want).abs() <= 1e-15);
+            assert_abs_diff_eq!(out[c], want, epsilon = 1e-15);
         }
         // Premultiplied colour composites to the same result as straight alpha.
         let straight = blend_over::<f64>(src, a, dst);
@@ -39,7 +40,7 @@ proptest! {
     #[test]
     fn over_alpha_is_one_one_minus_src_alpha(a in unit(), d in unit()) {
         let want = fixed_function(a, 1.0, d, 1.0 - a);
-        prop_assert!((blend_over_alpha(a, d) - want).abs() <= 1e-15);
+        assert_abs_diff_eq!(blend_over_alpha(a, d), want, epsilon = 1e-15);
     }
 
     #[test]

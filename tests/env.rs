@@ -2,6 +2,7 @@
 //! prefilter (constant, firefly-free, energy-keeping), SH projection and irradiance, and
 //! the typed errors of bad files.
 
+use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
 
 use glam::DVec3;
@@ -45,7 +46,7 @@ fn cube_faces_follow_webgpu_and_vulkan() {
         .texels()
         .map(|(_, w, _)| w)
         .sum();
-    assert!((total - 4.0 * PI).abs() < 1e-12);
+    assert_abs_diff_eq!(total, 4.0 * PI, epsilon = 1e-12);
 }
 
 #[test]

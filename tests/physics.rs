@@ -6,6 +6,7 @@
 
 mod common;
 
+use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3};
@@ -141,7 +142,7 @@ proptest! {
             prop_assert!((g2 - g_smith_ggx_correlated(nv, nl, alpha)).abs() <= 1e-12, "{g2}");
         }
         // Masking never exceeds the separable product's bound, and both are 1 at normal incidence.
-        prop_assert!((g_smith_ggx_correlated(1.0, 1.0, alpha) - 1.0).abs() < 1e-15);
+        assert_abs_diff_eq!(g_smith_ggx_correlated(1.0, 1.0, alpha), 1.0, epsilon = 1e-15);
         prop_assert!(k_direct(Roughness(r)) >= k_ibl(Roughness(r)));
     }
 
@@ -156,8 +157,8 @@ proptest! {
         let grazing = (1.0 - r).max(f0);
         let h = fresnel_schlick_roughness::<f64>(DVec3::splat(f0), c1, Roughness(r)).x;
         prop_assert!(h >= f0 - 1e-15 && h <= grazing + 1e-15);
-        prop_assert!((fresnel_schlick::<f64>(DVec3::splat(f0), 1.0).x - f0).abs() < 1e-15);
-        prop_assert!((fresnel_schlick::<f64>(DVec3::splat(f0), 0.0).x - 1.0).abs() < 1e-15);
+        assert_abs_diff_eq!(fresnel_schlick::<f64>(DVec3::splat(f0), 1.0).x, f0, epsilon = 1e-15);
+        assert_abs_diff_eq!(fresnel_schlick::<f64>(DVec3::splat(f0), 0.0).x, 1.0, epsilon = 1e-15);
     }
 
     #[test]
@@ -241,10 +242,10 @@ fn karis_model_overshoots_for_white_dielectrics_near_grazing() {
 #[test]
 fn uncharted2_maps_its_white_point_to_one() {
     // hable(2 · W/2) / hable(W) = 1 at the white point W = 11.2, and stays there.
-    assert!((uncharted2(11.2f64 / 2.0) - 1.0).abs() < 1e-15);
+    assert_abs_diff_eq!(uncharted2(11.2f64 / 2.0), 1.0, epsilon = 1e-15);
     assert!(uncharted2(11.2f64 / 2.0 - 1e-3) < 1.0);
     assert_eq!(uncharted2(1e6f64), 1.0);
-    assert!((reinhard_extended(7.0f64, 7.0) - 1.0).abs() < 1e-15);
+    assert_abs_diff_eq!(reinhard_extended(7.0f64, 7.0), 1.0, epsilon = 1e-15);
     assert_eq!(hable(0.0f64), 0.0);
 }
 
@@ -287,7 +288,7 @@ fn srgb_curves_are_continuous_and_monotone_at_their_thresholds() {
         }
     }
     assert_eq!(srgb_to_linear(1.0f64), 1.0);
-    assert!((linear_to_srgb(1.0f64) - 1.0).abs() < 1e-15);
+    assert_abs_diff_eq!(linear_to_srgb(1.0f64), 1.0, epsilon = 1e-15);
 }
 
 /// The upper tail of χ² with `dof` degrees of freedom at probability 1e-4, by the
@@ -455,7 +456,7 @@ proptest! {
         let uv = |dp: DVec3| DVec2::new(dp.dot(t), dp.dot(b));
         let texel = DVec3::new(tex.0, tex.1, tex.2);
         let p = perturb_normal::<f64>(n, dp_dx, dp_dy, uv(dp_dx), uv(dp_dy), texel, GreenConvention::OpenGl);
-        prop_assert!((p.length() - 1.0).abs() < 1e-12);
+        assert_abs_diff_eq!(p.length(), 1.0, epsilon = 1e-12);
         // The cotangent frame of this patch is (t, b, n): the vertex-tangent form agrees.
         let q = perturb_normal_tangent::<f64>(n, t + n * a.2, 1.0, texel, GreenConvention::OpenGl);
         prop_assert!((p - q).length() < 1e-9, "{p} vs {q}");
@@ -480,7 +481,7 @@ proptest! {
         prop_assert!(distance_falloff(d, r) <= 1.0 / (d * d + 1.0));
         if d < 0.1 * r {
             // Far inside the radius the window is within 1e-4 of 1: inverse-square.
-            prop_assert!((distance_falloff(d, r) * (d * d + 1.0) - 1.0).abs() < 1e-3);
+            assert_abs_diff_eq!(distance_falloff(d, r) * (d * d + 1.0), 1.0, epsilon = 1e-3);
         }
         let inner = (outer + width).min(1.0);
         let f = spot_falloff(c, outer, inner);

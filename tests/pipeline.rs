@@ -2,6 +2,7 @@
 //! catalogue's shapes cannot spell: against independent transcriptions, the energy of the
 //! multiple-scattering split sum, and finite results for hostile inputs.
 
+use approx::assert_abs_diff_eq;
 use glam::{DVec2, DVec3, Vec2, Vec3};
 use proptest::prelude::*;
 use refshade::color::Transfer;
@@ -43,12 +44,12 @@ proptest! {
         let s = resolve_material(&factors, &texels, Transfer::ALL[code as usize]);
         let decode = |c: f64| match code { 0 => c.powf(2.2), 1 => srgb_decode(c), _ => c };
         for k in 0..3 {
-            prop_assert!((s.albedo[k] - decode(base[k]) * decode(tex_base[k])).abs() <= 1e-15);
-            prop_assert!((s.emissive[k] - decode(emissive[k]) * decode(tex_e[k]) * strength).abs() <= 1e-14);
+            assert_abs_diff_eq!(s.albedo[k], decode(base[k]) * decode(tex_base[k]), epsilon = 1e-15);
+            assert_abs_diff_eq!(s.emissive[k], decode(emissive[k]) * decode(tex_e[k]) * strength, epsilon = 1e-14);
         }
-        prop_assert!((s.alpha - base_alpha * tex_alpha * opacity).abs() <= 1e-15);
-        prop_assert!((s.metallic - metallic * tex_m).abs() <= 1e-15);
-        prop_assert!((s.roughness - roughness * tex_r).abs() <= 1e-15);
+        assert_abs_diff_eq!(s.alpha, base_alpha * tex_alpha * opacity, epsilon = 1e-15);
+        assert_abs_diff_eq!(s.metallic, metallic * tex_m, epsilon = 1e-15);
+        assert_abs_diff_eq!(s.roughness, roughness * tex_r, epsilon = 1e-15);
         prop_assert_eq!(s.occlusion, occlusion);
     }
 

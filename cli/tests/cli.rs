@@ -1,6 +1,7 @@
 //! The real `refshade` binary: `eval` against closed forms written here, its output format,
 //! `list`, and every kind of bad input (exit status 2, one line on stderr, no panic).
 
+use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
 use std::process::{Command, Output};
 
@@ -353,7 +354,7 @@ fn prefilter_a_uniform_environment_reports_its_radiance_everywhere() {
         }
     }
     for c in json["diffuse_up"].as_array().unwrap() {
-        assert!((c.as_f64().unwrap() - 1.5).abs() < 1e-3);
+        assert_abs_diff_eq!(c.as_f64().unwrap(), 1.5, epsilon = 1e-3);
     }
     assert_eq!(json["sh9"].as_array().unwrap().len(), 9);
 }
