@@ -103,6 +103,18 @@ proptest! {
     }
 
     #[test]
+    fn charlie_sheen_is_normalised(alpha in 0.002..=1.0f64) {
+        // ∫ D(h) (n·h) dω_h = 1 [Estevez and Kulla 2017]: the lobe sin^(1/α) θ peaks at the
+        // horizon, so the panels are even in θ and fine enough for its width √α there.
+        let rule = common::gauss_legendre(24);
+        let breaks: Vec<f64> = (0..=64).map(|i| PI / 2.0 * i as f64 / 64.0).collect();
+        let total = 2.0 * PI * common::integrate_panels(&breaks, &rule, |t| {
+            d_charlie(t.cos(), Alpha(alpha)) * t.cos() * t.sin()
+        });
+        prop_assert!((total - 1.0).abs() < 1e-9, "∫ D cos = {total}");
+    }
+
+    #[test]
     fn ggx_is_normalised_and_smith_lambda_matches_its_projected_area(alpha in 0.002..=1.0f64, n_dot_v in 0.05..=1.0f64) {
         let alpha = Alpha(alpha);
         let rule = common::gauss_legendre(24);
