@@ -272,8 +272,8 @@ fn refshade_render(@builtin(global_invocation_id) id: vec3<u32>) {
     var alpha = 1.0;
     // The transparent hits in front of the opaque one, in draw order (back to front; the host
     // allows at most REFSHADE_MAX_TRANSPARENT transparent objects), shaded after the search
-    // rather than inside it: a call inside the search loop ran for every iteration on
-    // lavapipe (1.6 s against 0.18 s for the grid at 512 x 512).
+    // rather than inside it, where a compiler may run the call on every iteration
+    // (docs/pipeline.md).
     var hit_object: array<u32, REFSHADE_MAX_TRANSPARENT>;
     var hit_t: array<f32, REFSHADE_MAX_TRANSPARENT>;
     var hits = 0u;

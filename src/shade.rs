@@ -115,7 +115,7 @@ pub fn shade_light<T: Real>(
 ///
 /// Rust only: WGSL cannot pass a pointer to a uniform or storage array into a function, and
 /// a by-value `LightList` is a 6.4 KB local copy indexed in a loop, which drivers lower badly
-/// (lavapipe took 240 s to compile the renderer with it, 1.7 s without). A shader loops over
+/// (see docs/pipeline.md). A shader loops over
 /// its own binding instead, calling [`shade_light`] with [`light_incidence`] for each light
 /// below the count, as `shaders/render.wgsl` does.
 #[inline]

@@ -59,7 +59,7 @@ enum Command {
     Render(render::RenderArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
-        /// Print the catalogue as README.md's Markdown table instead.
+        /// Print the catalogue as a Markdown table instead.
         #[arg(long)]
         markdown: bool,
     },

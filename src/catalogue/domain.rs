@@ -43,7 +43,7 @@ impl Shape {
         }
     }
 
-    /// The word used by `refshade list` and the README.
+    /// The word used by `refshade list`.
     pub fn word(self) -> &'static str {
         match self {
             Shape::Scalar => "scalar",
@@ -184,7 +184,7 @@ impl Domain {
         }
     }
 
-    /// The word used by `refshade list` and the README.
+    /// The word used by `refshade list`.
     pub fn word(self) -> &'static str {
         match self {
             Domain::Cosine => "cosine",

@@ -33,7 +33,7 @@ pub fn listing() -> String {
     out
 }
 
-/// The catalogue as the Markdown table that README.md carries (a test keeps them equal).
+/// The catalogue as a Markdown table (`refshade list --markdown`).
 pub fn markdown_table() -> String {
     let mut out = String::from(
         "| function | module | arguments | result | formula | source | f32 bound | GPU bound |\n|---|---|---|---|---|---|---|---|\n",
@@ -53,7 +53,7 @@ pub fn markdown_table() -> String {
             "| `{}` | {} | {} | {} | {} | {} | {} | {} |\n",
             e.name,
             e.module.name(),
-            // Escaped so that rustdoc (README.md is the crate's page) does not read [0,1] as a
+            // Escaped so that Markdown renderers (rustdoc among them) do not read [0,1] as a
             // link.
             args.join(", ")
                 .replace('|', "\\|")

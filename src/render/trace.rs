@@ -86,9 +86,9 @@ fn sample_texture<T: Real>(t: &Texture, uv: T::Vec2) -> [T; 4] {
 }
 
 /// atan(a) for a ∈ [0, 1], |error| ≤ 2e-8 [Abramowitz and Stegun 1964, 4.4.49]. Written out
-/// with + and × so that the CPU and every GPU compute the same thing: GPU atan2 and acos may
-/// be far less accurate (lavapipe's acos is off by 5e-5, which moved texture reads by 1/150
-/// of a texel and showed at the edges of the normal map).
+/// with + and × so that the CPU and every GPU compute the same thing: WGSL bounds no GPU's
+/// atan2 or acos, and texture coordinates derived from them must agree to a fraction of a
+/// texel (docs/pipeline.md).
 #[inline]
 fn atan_unit<T: Real>(a: T) -> T {
     const C: [f64; 8] = [
