@@ -18,6 +18,9 @@ pub enum CliError {
     /// A catalogue call that cannot be made.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// `eval`'s words that do not make a call.
+    #[error(transparent)]
+    Words(#[from] crate::words::WordsError),
     /// An environment that cannot be read or prefiltered.
     #[error(transparent)]
     Env(#[from] EnvError),

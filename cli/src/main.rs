@@ -9,6 +9,7 @@ mod check;
 mod device;
 mod error;
 mod render;
+mod words;
 
 use error::CliError;
 
@@ -168,7 +169,7 @@ fn format_results<T: Precision>(
     options: &[(&str, &str)],
     digits: usize,
 ) -> Result<String, CliError> {
-    let inputs = entry.parse::<T>(positional, options)?;
+    let inputs = words::parse::<T>(entry, positional, options)?;
     let out = entry.eval(&inputs)?;
     Ok(out
         .iter()

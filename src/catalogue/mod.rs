@@ -14,12 +14,10 @@ use crate::wgsl::Module;
 
 pub(crate) mod declare;
 mod domain;
-mod parse;
 mod present;
 
 pub use declare::{Reader, Slot};
 pub use domain::{Arg, Domain, Shape};
-pub use parse::InputError;
 pub use present::{listing, markdown_table};
 
 /// An accuracy bound of an `f32` evaluation against the `f64` reference. A result passes
@@ -158,16 +156,6 @@ impl Entry {
         self.args.iter().filter(|a| a.is_option())
     }
 
-    /// `name(arg, arg, ...)` with the positional arguments, and `[--option V]` for the others.
-    pub fn usage(&self) -> String {
-        let positional: Vec<&str> = self.positional().map(|a| a.name).collect();
-        let mut s = format!("{}({})", self.name, positional.join(", "));
-        for a in self.options() {
-            s.push_str(&format!(" [--{} {}]", a.name, parse::option_values(a)));
-        }
-        s
-    }
-
     /// The bound the GPU parity harness holds the WGSL twin to.
     pub fn gpu_bound(&self) -> Tolerance {
         self.gpu_tolerance.unwrap_or(self.tolerance)
@@ -269,3 +257,48 @@ pub fn find(name: &str) -> Result<&'static Entry, InputError> {
 pub fn names() -> Vec<&'static str> {
     CATALOGUE.iter().map(|e| e.name).collect()
 }
+
+/// Why a catalogue call could not be made. Each message is one line that says what was
+/// expected.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum InputError {
+    /// No catalogue function has this name.
+    UnknownFunction {
+        /// The name given.
+        name: String,
+    },
+    /// Flattened slices of the wrong length (a library caller's error).
+    Slots {
+        /// The function.
+        function: &'static str,
+        /// (expected, given) reals.
+        reals: (usize, usize),
+        /// (expected, given) integers.
+        uints: (usize, usize),
+    },
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            InputError::UnknownFunction { name } => {
+                write!(
+                    f,
+                    "unknown function '{name}'; expected one of: {} (see `refshade list`)",
+                    names().join(", ")
+                )
+            }
+            InputError::Slots {
+                function,
+                reals,
+                uints,
+            } => write!(
+                f,
+                "{function} takes {} reals and {} integers, got {} and {}",
+                reals.0, uints.0, reals.1, uints.1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}

@@ -11,7 +11,7 @@ use crate::lut::DfgLut;
 pub struct EnvironmentSettings {
     /// Cube face size of level 0 (each level halves it).
     pub size: usize,
-    /// Prefiltered levels, roughness 0 to 1 ([`roughness_to_lod`]).
+    /// Prefiltered levels, roughness 0 to 1 ([`roughness_to_lod`](crate::ibl::roughness_to_lod)).
     pub levels: usize,
     /// GGX samples per prefiltered texel.
     pub samples: u32,

@@ -1,5 +1,5 @@
 //! A small renderer of analytic scenes, to prove the shading model on whole images: each pixel
-//! is intersected with spheres, textured, shaded by [`shade_fragment`] and blended, on the CPU
+//! is intersected with spheres, textured, shaded by [`shade_fragment`](crate::shade::shade_fragment) and blended, on the CPU
 //! here and on a GPU by `shaders/render.wgsl` (its twin, run by `refshade::gpu`).
 //!
 //! Geometry is intersected per pixel on both sides, so that a comparison measures shading, not
@@ -7,8 +7,8 @@
 //! sides (a + (b − a) t, which returns a constant map's value exactly). The environment is
 //! prefiltered once ([`prepare_environment`]) into equirectangular levels, its irradiance
 //! projected to nine SH coefficients, and the DFG LUT baked; CPU and GPU read the same texels.
-//! Transparent objects are drawn after the opaque ones, back to front ([`draw_order`]), each
-//! blended over what lies behind it with [`blend_over`] when it passes the depth test of the
+//! Transparent objects are drawn after the opaque ones, back to front ([`draw_order`](crate::blend::draw_order)), each
+//! blended over what lies behind it with [`blend_over`](crate::blend::blend_over) when it passes the depth test of the
 //! opaque objects, as a rasteriser with depth writes off would.
 //!
 //! The scene description is in `scene`, the environment's preparation in `environment`, the
