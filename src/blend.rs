@@ -20,11 +20,8 @@ catalogue! {
 
     /// Straight-alpha over, src · a + dst · (1 − a): the blend state
     /// `color: SrcAlpha, OneMinusSrcAlpha, Add`.
-    #[entry(
-        formula = "src a + dst (1 − a)  (SrcAlpha, OneMinusSrcAlpha)",
-        source = "Porter and Duff 1984",
-        tolerance = Tolerance::new(4.0, 1e-7),
-    )]
+    #[entry(formula = "src a + dst (1 − a)  (SrcAlpha, OneMinusSrcAlpha)",
+            source = "Porter and Duff 1984", tolerance = Tolerance::new(4.0, 1e-7))]
     #[inline]
     pub fn blend_over<T: Real>(
         #[Reflectance] src: T::Vec3,
@@ -37,11 +34,8 @@ catalogue! {
 
     /// Premultiplied over, src + dst · (1 − a): the blend state `color: One, OneMinusSrcAlpha,
     /// Add`, with `src` already multiplied by its alpha.
-    #[entry(
-        formula = "src + dst (1 − a)  (One, OneMinusSrcAlpha)",
-        source = "Porter and Duff 1984",
-        tolerance = Tolerance::new(4.0, 1e-7),
-    )]
+    #[entry(formula = "src + dst (1 − a)  (One, OneMinusSrcAlpha)",
+            source = "Porter and Duff 1984", tolerance = Tolerance::new(4.0, 1e-7))]
     #[inline]
     pub fn blend_premultiplied<T: Real>(
         #[Reflectance] src: T::Vec3,
@@ -53,16 +47,10 @@ catalogue! {
 
     /// The destination alpha after over, a + d · (1 − a): the blend state
     /// `alpha: One, OneMinusSrcAlpha, Add` (the same for straight and premultiplied colour).
-    #[entry(
-        formula = "a + d (1 − a)  (alpha: One, OneMinusSrcAlpha)",
-        source = "Porter and Duff 1984",
-        tolerance = Tolerance::new(4.0, 1e-7),
-    )]
+    #[entry(formula = "a + d (1 − a)  (alpha: One, OneMinusSrcAlpha)",
+            source = "Porter and Duff 1984", tolerance = Tolerance::new(4.0, 1e-7))]
     #[inline]
-    pub fn blend_over_alpha<T: Real>(
-        #[Reflectance] src_alpha: T,
-        #[Reflectance] dst_alpha: T,
-    ) -> T {
+    pub fn blend_over_alpha<T: Real>(#[Reflectance] src_alpha: T, #[Reflectance] dst_alpha: T) -> T {
         let a = src_alpha.saturate();
         a + dst_alpha.saturate() * (T::ONE - a)
     }

@@ -46,16 +46,10 @@ catalogue! {
     /// D = α² / (π ((n·h)² (α² − 1) + 1)²), evaluated with 1 − (n·h)² = (1 − n·h)(1 + n·h) so that
     /// the highlight's peak (n·h → 1) keeps full precision. n·h is clamped to `[0, 1]`, α to
     /// `[ALPHA_FLOOR, 1]`.
-    #[entry(
-        formula = "α² / (π ((n·h)² (α² − 1) + 1)²)",
-        source = "Trowbridge-Reitz 1975; Walter et al. 2007",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "α² / (π ((n·h)² (α² − 1) + 1)²)",
+            source = "Trowbridge-Reitz 1975; Walter et al. 2007", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn d_ggx<T: Real>(
-        #[Cosine] n_dot_h: T,
-        #[Alpha] alpha: Alpha<T>,
-    ) -> T {
+    pub fn d_ggx<T: Real>(#[Cosine] n_dot_h: T, #[Alpha] alpha: Alpha<T>) -> T {
         let x = n_dot_h.saturate();
         let a2 = {
             let a = alpha.0.clamp_to(T::lit(ALPHA_FLOOR), T::ONE);
@@ -79,17 +73,10 @@ catalogue! {
     // absolute, because sin^(1/α) underflows to a subnormal before the (2 + 1/α)/(2π) factor
     // lifts D back above 1.2e-38, and GPUs flush that intermediate to zero. On a GPU, WGSL's
     // pow (exp2(y log2 x)) meets the same amplification: 496 ulp on lavapipe, bound 1024.
-    #[entry(
-        formula = "(2 + 1/α) sin^(1/α)(θ_h) / (2π), sin²θ_h = 1 − (n·h)²",
-        source = "Estevez and Kulla 2017",
-        tolerance = Tolerance::new(512.0, 1e-30),
-        gpu_tolerance = Tolerance::new(1024.0, 1e-30),
-    )]
+    #[entry(formula = "(2 + 1/α) sin^(1/α)(θ_h) / (2π), sin²θ_h = 1 − (n·h)²",
+            source = "Estevez and Kulla 2017", tolerance = Tolerance::new(512.0, 1e-30), gpu_tolerance = Tolerance::new(1024.0, 1e-30))]
     #[inline]
-    pub fn d_charlie<T: Real>(
-        #[Cosine] n_dot_h: T,
-        #[Alpha] alpha: Alpha<T>,
-    ) -> T {
+    pub fn d_charlie<T: Real>(#[Cosine] n_dot_h: T, #[Alpha] alpha: Alpha<T>) -> T {
         let x = n_dot_h.saturate();
         let floor = T::lit(MIN_SHADE_ROUGHNESS * MIN_SHADE_ROUGHNESS);
         let inv_alpha = T::ONE / alpha.0.clamp_to(floor, T::ONE);
@@ -101,16 +88,10 @@ catalogue! {
     ///
     /// G1 = x / (x (1 − k) + k), with x = n·x clamped to `[0, 1]` and k to `[0, 1]`. Returns 0
     /// where the denominator vanishes (x = k = 0), the limit along x → 0.
-    #[entry(
-        formula = "x / (x (1 − k) + k)",
-        source = "Schlick 1994; Karis 2013",
-        tolerance = Tolerance::ulp(3.0),
-    )]
+    #[entry(formula = "x / (x (1 − k) + k)",
+            source = "Schlick 1994; Karis 2013", tolerance = Tolerance::ulp(3.0))]
     #[inline]
-    pub fn g1_schlick_ggx<T: Real>(
-        #[Cosine] n_dot_x: T,
-        #[SchlickK] k: T,
-    ) -> T {
+    pub fn g1_schlick_ggx<T: Real>(#[Cosine] n_dot_x: T, #[SchlickK] k: T) -> T {
         let x = n_dot_x.saturate();
         let k = k.saturate();
         let denom = x * (T::ONE - k) + k;
@@ -124,44 +105,27 @@ catalogue! {
     /// Separable Smith-Schlick-GGX geometry term G = G1(n·v) G1(n·l).
     ///
     /// Clamps as [`g1_schlick_ggx`].
-    #[entry(
-        formula = "g1(n·v) · g1(n·l)",
-        source = "Schlick 1994; Karis 2013",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "g1(n·v) · g1(n·l)",
+            source = "Schlick 1994; Karis 2013", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn g_smith_schlick_ggx<T: Real>(
-        #[Cosine] n_dot_v: T,
-        #[Cosine] n_dot_l: T,
-        #[SchlickK] k: T,
-    ) -> T {
+    pub fn g_smith_schlick_ggx<T: Real>(#[Cosine] n_dot_v: T, #[Cosine] n_dot_l: T, #[SchlickK] k: T) -> T {
         g1_schlick_ggx(n_dot_v, k) * g1_schlick_ggx(n_dot_l, k)
     }
 
     /// Schlick k for analytic lights, k = (r + 1)² / 8. r is clamped to `[0, 1]`.
-    #[entry(
-        formula = "(r + 1)² / 8",
-        source = "Karis 2013",
-        tolerance = Tolerance::ulp(3.0),
-    )]
+    #[entry(formula = "(r + 1)² / 8",
+            source = "Karis 2013", tolerance = Tolerance::ulp(3.0))]
     #[inline]
-    pub fn k_direct<T: Real>(
-        #[Roughness] roughness: Roughness<T>,
-    ) -> T {
+    pub fn k_direct<T: Real>(#[Roughness] roughness: Roughness<T>) -> T {
         let r1 = roughness.0.saturate() + T::ONE;
         r1 * r1 / T::lit(8.0)
     }
 
     /// Schlick k for image-based lighting, k = r² / 2 = α / 2. r is clamped to `[0, 1]`.
-    #[entry(
-        formula = "r² / 2",
-        source = "Karis 2013",
-        tolerance = Tolerance::ulp(1.0),
-    )]
+    #[entry(formula = "r² / 2",
+            source = "Karis 2013", tolerance = Tolerance::ulp(1.0))]
     #[inline]
-    pub fn k_ibl<T: Real>(
-        #[Roughness] roughness: Roughness<T>,
-    ) -> T {
+    pub fn k_ibl<T: Real>(#[Roughness] roughness: Roughness<T>) -> T {
         let r = roughness.0.saturate();
         r * r / T::lit(2.0)
     }
@@ -171,16 +135,10 @@ catalogue! {
     /// Evaluated as t / (2 (1 + √(1 + t))) with t = α² (1 − x)(1 + x) / x², which avoids the
     /// cancellation of −1 + √(1 + t) for small t. x = n·x is clamped to `[COSINE_FLOOR, 1]`
     /// (Λ(0) = +∞), α to `[0, 1]`.
-    #[entry(
-        formula = "(−1 + √(1 + α² (1 − x²) / x²)) / 2",
-        source = "Heitz 2014",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "(−1 + √(1 + α² (1 − x²) / x²)) / 2",
+            source = "Heitz 2014", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn lambda_ggx<T: Real>(
-        #[Cosine] n_dot_x: T,
-        #[Alpha] alpha: Alpha<T>,
-    ) -> T {
+    pub fn lambda_ggx<T: Real>(#[Cosine] n_dot_x: T, #[Alpha] alpha: Alpha<T>) -> T {
         let x = n_dot_x.clamp_to(T::lit(COSINE_FLOOR), T::ONE);
         let a = alpha.0.saturate();
         let t = a * a * ((T::ONE - x) * (T::ONE + x)) / (x * x);
@@ -190,17 +148,10 @@ catalogue! {
     /// Height-correlated Smith masking-shadowing G2 = 1 / (1 + Λ(n·v) + Λ(n·l)).
     ///
     /// Clamps as [`lambda_ggx`].
-    #[entry(
-        formula = "1 / (1 + Λ(n·v) + Λ(n·l))",
-        source = "Heitz 2014",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "1 / (1 + Λ(n·v) + Λ(n·l))",
+            source = "Heitz 2014", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn g_smith_ggx_correlated<T: Real>(
-        #[Cosine] n_dot_v: T,
-        #[Cosine] n_dot_l: T,
-        #[Alpha] alpha: Alpha<T>,
-    ) -> T {
+    pub fn g_smith_ggx_correlated<T: Real>(#[Cosine] n_dot_v: T, #[Cosine] n_dot_l: T, #[Alpha] alpha: Alpha<T>) -> T {
         T::ONE / (T::ONE + lambda_ggx(n_dot_v, alpha) + lambda_ggx(n_dot_l, alpha))
     }
 
@@ -208,17 +159,10 @@ catalogue! {
     ///
     /// V = 0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²)). Both cosines are
     /// clamped to `[COSINE_FLOOR, 1]` (V → +∞ as both reach 0), α to `[0, 1]`.
-    #[entry(
-        formula = "0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²))",
-        source = "Heitz 2014; Filament",
-        tolerance = Tolerance::ulp(6.0),
-    )]
+    #[entry(formula = "0.5 / (n·l √((n·v)² (1 − α²) + α²) + n·v √((n·l)² (1 − α²) + α²))",
+            source = "Heitz 2014; Filament", tolerance = Tolerance::ulp(6.0))]
     #[inline]
-    pub fn v_smith_ggx_correlated<T: Real>(
-        #[Cosine] n_dot_v: T,
-        #[Cosine] n_dot_l: T,
-        #[Alpha] alpha: Alpha<T>,
-    ) -> T {
+    pub fn v_smith_ggx_correlated<T: Real>(#[Cosine] n_dot_v: T, #[Cosine] n_dot_l: T, #[Alpha] alpha: Alpha<T>) -> T {
         let floor = T::lit(COSINE_FLOOR);
         let nv = n_dot_v.clamp_to(floor, T::ONE);
         let nl = n_dot_l.clamp_to(floor, T::ONE);
@@ -244,28 +188,18 @@ catalogue! {
     /// Schlick's Fresnel F = f0 + (1 − f0)(1 − c)⁵ with c = v·h.
     ///
     /// c and each component of f0 are clamped to `[0, 1]`.
-    #[entry(
-        formula = "f0 + (1 − f0) (1 − v·h)⁵",
-        source = "Schlick 1994",
-        tolerance = Tolerance::ulp(10.0),
-    )]
+    #[entry(formula = "f0 + (1 − f0) (1 − v·h)⁵",
+            source = "Schlick 1994", tolerance = Tolerance::ulp(10.0))]
     #[inline]
-    pub fn fresnel_schlick<T: Real>(
-        #[Reflectance] f0: T::Vec3,
-        #[Cosine] v_dot_h: T,
-    ) -> T::Vec3 {
+    pub fn fresnel_schlick<T: Real>(#[Reflectance] f0: T::Vec3, #[Cosine] v_dot_h: T) -> T::Vec3 {
         fresnel_schlick_f90(f0, T::ONE, v_dot_h)
     }
 
-    /// Schlick's Fresnel with a chosen grazing reflectance, F = f0 + (f90 − f0)(1 − c)⁵
-    ///.
+    /// Schlick's Fresnel with a chosen grazing reflectance, F = f0 + (f90 − f0)(1 − c)⁵.
     ///
     /// c, f90 and each component of f0 are clamped to `[0, 1]`.
-    #[entry(
-        formula = "f0 + (f90 − f0) (1 − v·h)⁵",
-        source = "Schlick 1994",
-        tolerance = Tolerance::ulp(10.0),
-    )]
+    #[entry(formula = "f0 + (f90 − f0) (1 − v·h)⁵",
+            source = "Schlick 1994", tolerance = Tolerance::ulp(10.0))]
     #[inline]
     pub fn fresnel_schlick_f90<T: Real>(
         #[Reflectance] f0: T::Vec3,
@@ -280,11 +214,8 @@ catalogue! {
     ///
     /// Not reciprocal, by design: it stands for the average over the lobe seen from v. n·v, r
     /// and each component of f0 are clamped to `[0, 1]`.
-    #[entry(
-        formula = "f0 + (max(1 − r, f0) − f0) (1 − n·v)⁵",
-        source = "Lagarde 2011, after Karis 2013; not reciprocal, by design",
-        tolerance = Tolerance::ulp(10.0),
-    )]
+    #[entry(formula = "f0 + (max(1 − r, f0) − f0) (1 − n·v)⁵",
+            source = "Lagarde 2011, after Karis 2013; not reciprocal, by design", tolerance = Tolerance::ulp(10.0))]
     #[inline]
     pub fn fresnel_schlick_roughness<T: Real>(
         #[Reflectance] f0: T::Vec3,
@@ -299,15 +230,10 @@ catalogue! {
     /// Lambertian diffuse, albedo / π.
     ///
     /// Unclamped: finite for finite albedo.
-    #[entry(
-        formula = "albedo / π",
-        source = "Lambert 1760",
-        tolerance = Tolerance::ulp(2.0),
-    )]
+    #[entry(formula = "albedo / π",
+            source = "Lambert 1760", tolerance = Tolerance::ulp(2.0))]
     #[inline]
-    pub fn diffuse_lambert<T: Real>(
-        #[Reflectance] albedo: T::Vec3,
-    ) -> T::Vec3 {
+    pub fn diffuse_lambert<T: Real>(#[Reflectance] albedo: T::Vec3) -> T::Vec3 {
         albedo * T::FRAC_1_PI
     }
 
@@ -315,11 +241,8 @@ catalogue! {
     /// f90 = 0.5 + 2 r (l·h)².
     ///
     /// The cosines and r are clamped to `[0, 1]`; albedo is not clamped.
-    #[entry(
-        formula = "albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²",
-        source = "Burley 2012",
-        tolerance = Tolerance::ulp(12.0),
-    )]
+    #[entry(formula = "albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²",
+            source = "Burley 2012", tolerance = Tolerance::ulp(12.0))]
     #[inline]
     pub fn diffuse_burley<T: Real>(
         #[Reflectance] albedo: T::Vec3,
@@ -355,11 +278,8 @@ catalogue! {
     ///
     /// Shade-level: r is clamped to `[0.045, 1]`, n·v to `[1e-4, 1]`, the other cosines and f0 to
     /// `[0, 1]`. At n·l = 0 it returns the finite limit of the BRDF, not 0/0.
-    #[entry(
-        formula = "D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)",
-        source = "Cook and Torrance 1982; Karis 2013",
-        tolerance = Tolerance::ulp(20.0),
-    )]
+    #[entry(formula = "D(α) · G_schlick_ggx(k_direct) · F / (4 n·v n·l)",
+            source = "Cook and Torrance 1982; Karis 2013", tolerance = Tolerance::ulp(20.0))]
     #[inline]
     pub fn specular_cook_torrance<T: Real>(
         #[Reflectance] f0: T::Vec3,
@@ -377,11 +297,8 @@ catalogue! {
     ///
     /// Shade-level: albedo and metallic are clamped to `[0, 1]`, and the specular lobe clamps as
     /// [`specular_cook_torrance`].
-    #[entry(
-        formula = "f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular",
-        source = "Karis 2013",
-        tolerance = Tolerance::ulp(16.0),
-    )]
+    #[entry(formula = "f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular",
+            source = "Karis 2013", tolerance = Tolerance::ulp(16.0))]
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn brdf_metallic_roughness<T: Real>(

@@ -36,41 +36,27 @@ choice! {
 catalogue! {
     module: Ibl;
 
-    /// Point i of the n-point Hammersley set, (i / n, radical inverse of i in base 2)
-    ///.
+    /// Point i of the n-point Hammersley set, (i / n, radical inverse of i in base 2).
     ///
     /// n = 0 is taken as 1. For i < n both components lie in `[0, 1)`.
-    #[entry(
-        formula = "(i / n, radical_inverse_base2(i))",
-        source = "Hammersley 1964; Dammertz 2012",
-        tolerance = Tolerance::ulp(1.0),
-    )]
+    #[entry(formula = "(i / n, radical_inverse_base2(i))",
+            source = "Hammersley 1964; Dammertz 2012", tolerance = Tolerance::ulp(1.0))]
     #[inline]
-    pub fn hammersley<T: Real>(
-        #[SampleIndex] i: u32,
-        #[SampleCount] n: u32,
-    ) -> T::Vec2 {
+    pub fn hammersley<T: Real>(#[SampleIndex] i: u32, #[SampleCount] n: u32) -> T::Vec2 {
         let radical_inverse = T::from_u32(i.reverse_bits()) * T::lit(1.0 / 4_294_967_296.0);
         T::Vec2::new(T::from_u32(i) / T::from_u32(n.max(1)), radical_inverse)
     }
 
-    /// A GGX-distributed half vector in tangent space (z along the normal), from ξ ∈ `[0, 1)²`
-    ///.
+    /// A GGX-distributed half vector in tangent space (z along the normal), from ξ ∈ `[0, 1)²`.
     ///
     /// φ = 2π ξ.x, cos²θ = (1 − ξ.y) / (1 + (α² − 1) ξ.y). The density of the result is
     /// D(h) (n·h). sin θ is computed from its own closed form, α² ξ.y / (1 − ξ.y + α² ξ.y),
     /// rather than √(1 − cos²θ), which would lose the tiny angles of small α. ξ is clamped to
     /// `[0, 1]`, α to `[ALPHA_FLOOR, 1]`; the result has unit length.
-    #[entry(
-        formula = "φ = 2π ξ.x, cos²θ = (1 − ξ.y) / (1 + (α² − 1) ξ.y); (sinθ cosφ, sinθ sinφ, cosθ)",
-        source = "Walter et al. 2007; Karis 2013",
-        tolerance = Tolerance::new(8.0, 6e-7),
-    )]
+    #[entry(formula = "φ = 2π ξ.x, cos²θ = (1 − ξ.y) / (1 + (α² − 1) ξ.y); (sinθ cosφ, sinθ sinφ, cosθ)",
+            source = "Walter et al. 2007; Karis 2013", tolerance = Tolerance::new(8.0, 6e-7))]
     #[inline]
-    pub fn importance_sample_ggx<T: Real>(
-        #[UnitInterval] xi: T::Vec2,
-        #[Alpha] alpha: Alpha<T>,
-    ) -> T::Vec3 {
+    pub fn importance_sample_ggx<T: Real>(#[UnitInterval] xi: T::Vec2, #[Alpha] alpha: Alpha<T>) -> T::Vec3 {
         let a = alpha.0.clamp_to(T::lit(ALPHA_FLOOR), T::ONE);
         let a2 = a * a;
         let u = xi.x().saturate();
@@ -83,17 +69,13 @@ catalogue! {
     }
 
     /// A GGX half vector in tangent space drawn from the distribution of normals visible from
-    /// v, D_v(h) = G1(v) max(0, v·h) D(h) / (n·v), by the spherical-cap construction
-    ///.
+    /// v, D_v(h) = G1(v) max(0, v·h) D(h) / (n·v), by the spherical-cap construction.
     ///
     /// v is a tangent-space direction (z along the normal) of any nonzero length; its z is
     /// clamped to ≥ 0, and a zero vector is taken as the normal. ξ is clamped to `[0, 1]`, α to
     /// `[ALPHA_FLOOR, 1]`. The result has unit length and v·h ≥ 0 for v above the horizon.
-    #[entry(
-        formula = "h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α v.x, α v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)",
-        source = "Heitz 2018; Dupuy and Benyoub 2023",
-        tolerance = Tolerance::new(8.0, 6e-5),
-    )]
+    #[entry(formula = "h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α v.x, α v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)",
+            source = "Heitz 2018; Dupuy and Benyoub 2023", tolerance = Tolerance::new(8.0, 6e-5))]
     #[inline]
     pub fn importance_sample_ggx_visible<T: Real>(
         #[UnitInterval] xi: T::Vec2,
@@ -138,11 +120,8 @@ catalogue! {
     /// grazing n·v as accurate as normal incidence. The estimate is deterministic and converges
     /// to the integral. n·v is clamped to `[MIN_SHADE_N_DOT_V, 1]`, r to `[0, 1]`, and
     /// `samples` 0 is taken as 1.
-    #[entry(
-        formula = "(scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX visible-normal importance sampling",
-        source = "Karis 2013",
-        tolerance = Tolerance::new(64.0, 2e-5),
-    )]
+    #[entry(formula = "(scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX visible-normal importance sampling",
+            source = "Karis 2013", tolerance = Tolerance::new(64.0, 2e-5))]
     #[inline]
     pub fn dfg<T: Real>(
         #[Cosine] n_dot_v: T,
@@ -195,16 +174,10 @@ catalogue! {
     /// the mirror (the environment itself), the last level r = 1. The baker (`refshade
     /// prefilter`) and the WGSL reader both call this one function. r is clamped to `[0, 1]`;
     /// `levels` 0 is taken as 1.
-    #[entry(
-        formula = "r · (levels − 1)",
-        source = "the baker's and the reader's one mapping; Karis 2013",
-        tolerance = Tolerance::ulp(1.0),
-    )]
+    #[entry(formula = "r · (levels − 1)",
+            source = "the baker's and the reader's one mapping; Karis 2013", tolerance = Tolerance::ulp(1.0))]
     #[inline]
-    pub fn roughness_to_lod<T: Real>(
-        #[Roughness] roughness: Roughness<T>,
-        #[MipLevels] levels: u32,
-    ) -> T {
+    pub fn roughness_to_lod<T: Real>(#[Roughness] roughness: Roughness<T>, #[MipLevels] levels: u32) -> T {
         roughness.0.saturate() * T::from_u32(levels.max(1) - 1)
     }
 
@@ -222,11 +195,8 @@ catalogue! {
     ///
     /// `dfg` is the LUT's (scale, bias) at (n·v, r), clamped to `[0, 1]`; prefiltered radiance
     /// to `[0, RADIANCE_CAP]`; the Fresnel term clamps as [`fresnel_schlick_roughness`].
-    #[entry(
-        formula = "prefiltered · (F_r · scale + bias), F_r = fresnel_schlick_roughness(f0, n·v, r)",
-        source = "Karis 2013",
-        tolerance = Tolerance::ulp(16.0),
-    )]
+    #[entry(formula = "prefiltered · (F_r · scale + bias), F_r = fresnel_schlick_roughness(f0, n·v, r)",
+            source = "Karis 2013", tolerance = Tolerance::ulp(16.0))]
     #[inline]
     pub fn specular_ibl<T: Real>(
         #[Radiance] prefiltered: T::Vec3,
@@ -245,16 +215,10 @@ catalogue! {
     ///
     /// Multiplies the prefiltered radiance in place of `f0 · scale + bias`. f0 is clamped to
     /// `[0, 1]`, scale + bias to `[0, 1]`.
-    #[entry(
-        formula = "FssEss + Ems · FssEss · Favg / (1 − Favg · Ems); FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0)/21",
-        source = "Fdez-Agüera 2019",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "FssEss + Ems · FssEss · Favg / (1 − Favg · Ems); FssEss = f0 · scale + bias, Ems = 1 − (scale + bias), Favg = f0 + (1 − f0)/21",
+            source = "Fdez-Agüera 2019", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn multiscatter_ibl<T: Real>(
-        #[Reflectance] f0: T::Vec3,
-        #[Reflectance] dfg: T::Vec2,
-    ) -> T::Vec3 {
+    pub fn multiscatter_ibl<T: Real>(#[Reflectance] f0: T::Vec3, #[Reflectance] dfg: T::Vec2) -> T::Vec3 {
         let f0 = f0.saturate();
         let (scale, bias) = (dfg.x().saturate(), dfg.y().saturate());
         let ess = (scale + bias).saturate();
@@ -272,16 +236,10 @@ catalogue! {
     /// Energy compensation of a single-scattering specular lobe for direct light, 1 + f0 (1/E − 1),
     /// with E = scale + bias the lobe's directional albedo at f0 = 1 [Kulla and Conty 2017;
     /// Filament]. E is clamped to `[1e-4, 1]`, f0 to `[0, 1]`.
-    #[entry(
-        formula = "1 + f0 (1/E − 1), E = scale + bias",
-        source = "Kulla and Conty 2017; Filament",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "1 + f0 (1/E − 1), E = scale + bias",
+            source = "Kulla and Conty 2017; Filament", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn energy_compensation<T: Real>(
-        #[Reflectance] f0: T::Vec3,
-        #[Reflectance] e: T,
-    ) -> T::Vec3 {
+    pub fn energy_compensation<T: Real>(#[Reflectance] f0: T::Vec3, #[Reflectance] e: T) -> T::Vec3 {
         let e = e.clamp_to(T::lit(1e-4), T::ONE);
         T::Vec3::splat(T::ONE) + f0.saturate() * (T::ONE / e - T::ONE)
     }
@@ -289,16 +247,10 @@ catalogue! {
     /// The texture coordinate of the DFG LUT for (n·v, r): docs/SPEC.md's layout puts texel centres
     /// at (i + 0.5) / N, so with linear filtering and clamp-to-edge the coordinate is (n·v, r)
     /// itself, clamped to `[0, 1]`.
-    #[entry(
-        formula = "(n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge",
-        source = "docs/SPEC.md LUT layout",
-        tolerance = Tolerance::ulp(0.0),
-    )]
+    #[entry(formula = "(n·v, r): texel centres at (i + 0.5)/N, linear filtering, clamp to edge",
+            source = "docs/SPEC.md LUT layout", tolerance = Tolerance::ulp(0.0))]
     #[inline]
-    pub fn dfg_lut_uv<T: Real>(
-        #[Cosine] n_dot_v: T,
-        #[Roughness] roughness: Roughness<T>,
-    ) -> T::Vec2 {
+    pub fn dfg_lut_uv<T: Real>(#[Cosine] n_dot_v: T, #[Roughness] roughness: Roughness<T>) -> T::Vec2 {
         T::Vec2::new(n_dot_v.saturate(), roughness.0.saturate())
     }
 
@@ -308,11 +260,8 @@ catalogue! {
     ///
     /// n should have unit length; it is not normalised, but its components are clamped to
     /// `[-1, 1]`, and the coefficients to `[-RADIANCE_CAP, RADIANCE_CAP]`.
-    #[entry(
-        formula = "Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4), real SH to l = 2",
-        source = "Ramamoorthi and Hanrahan 2001",
-        tolerance = Tolerance::new(12.0, 2e-6),
-    )]
+    #[entry(formula = "Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4), real SH to l = 2",
+            source = "Ramamoorthi and Hanrahan 2001", tolerance = Tolerance::new(12.0, 2e-6))]
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn sh9_irradiance<T: Real>(
@@ -374,16 +323,10 @@ catalogue! {
 
     /// Lambertian diffuse from irradiance, albedo · E / π. albedo is clamped to `[0, 1]`,
     /// irradiance to `[0, RADIANCE_CAP]`.
-    #[entry(
-        formula = "albedo · E / π",
-        source = "Lambert; Ramamoorthi and Hanrahan 2001",
-        tolerance = Tolerance::ulp(3.0),
-    )]
+    #[entry(formula = "albedo · E / π",
+            source = "Lambert; Ramamoorthi and Hanrahan 2001", tolerance = Tolerance::ulp(3.0))]
     #[inline]
-    pub fn diffuse_ibl<T: Real>(
-        #[Reflectance] albedo: T::Vec3,
-        #[Radiance] irradiance: T::Vec3,
-    ) -> T::Vec3 {
+    pub fn diffuse_ibl<T: Real>(#[Reflectance] albedo: T::Vec3, #[Radiance] irradiance: T::Vec3) -> T::Vec3 {
         albedo.saturate() * radiance::<T>(irradiance) * T::FRAC_1_PI
     }
 }

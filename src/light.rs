@@ -16,16 +16,10 @@ catalogue! {
     ///
     /// d is clamped to ≥ 0 and to at most 1e18, r to ≥ 1e-18. The window is evaluated as
     /// (1 − d/r)(1 + d/r)(1 + (d/r)²) so that it keeps its precision as d approaches r.
-    #[entry(
-        formula = "saturate(1 − (d/r)⁴)² / (d² + 1)",
-        source = "Karis 2013",
-        tolerance = Tolerance::ulp(12.0),
-    )]
+    #[entry(formula = "saturate(1 − (d/r)⁴)² / (d² + 1)",
+            source = "Karis 2013", tolerance = Tolerance::ulp(12.0))]
     #[inline]
-    pub fn distance_falloff<T: Real>(
-        #[Distance] distance: T,
-        #[Distance] radius: T,
-    ) -> T {
+    pub fn distance_falloff<T: Real>(#[Distance] distance: T, #[Distance] radius: T) -> T {
         let d = distance.clamp_to(T::ZERO, T::lit(1e18));
         let r = radius.max(T::lit(1e-18));
         let x = (d / r).min(T::ONE);
@@ -41,11 +35,8 @@ catalogue! {
     ///
     /// The cosines are clamped to [−1, 1]; the denominator to ≥ 1e-4, so equal cones give a
     /// hard edge.
-    #[entry(
-        formula = "t², t = saturate((cos θ − cos_outer) / (cos_inner − cos_outer))",
-        source = "Lagarde and de Rousiers 2014",
-        tolerance = Tolerance::new(8.0, 1e-6),
-    )]
+    #[entry(formula = "t², t = saturate((cos θ − cos_outer) / (cos_inner − cos_outer))",
+            source = "Lagarde and de Rousiers 2014", tolerance = Tolerance::new(8.0, 1e-6))]
     #[inline]
     pub fn spot_falloff<T: Real>(
         #[SignedCosine] cos_theta: T,

@@ -108,15 +108,10 @@ catalogue! {
     /// (metallic, roughness) from a texel of a glTF packed metallic-roughness map: metallic in
     /// B, roughness in G (R is unused; glTF puts occlusion there in some assets). Clamped to
     /// `[0, 1]`.
-    #[entry(
-        formula = "(saturate(texel.b), saturate(texel.g)) = (metallic, roughness)",
-        source = "glTF 2.0 metallicRoughnessTexture",
-        tolerance = Tolerance::ulp(0.0),
-    )]
+    #[entry(formula = "(saturate(texel.b), saturate(texel.g)) = (metallic, roughness)",
+            source = "glTF 2.0 metallicRoughnessTexture", tolerance = Tolerance::ulp(0.0))]
     #[inline]
-    pub fn metallic_roughness_from_packed<T: Real>(
-        #[Reflectance] texel: T::Vec3,
-    ) -> T::Vec2 {
+    pub fn metallic_roughness_from_packed<T: Real>(#[Reflectance] texel: T::Vec3) -> T::Vec2 {
         T::Vec2::new(texel.z().saturate(), texel.y().saturate())
     }
 }

@@ -50,11 +50,8 @@ catalogue! {
     /// shader feeds it `dpdx`/`dpdy` through `fragment_perturb_normal` in the WGSL. A degenerate
     /// UV mapping (zero determinant of the UV derivatives, or a zero frame) returns `n`, as does a
     /// texel whose normal has no length. The result has unit length.
-    #[entry(
-        formula = "normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)",
-        source = "Schüler 2013",
-        tolerance = Tolerance::new(16.0, 1e-5),
-    )]
+    #[entry(formula = "normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)",
+            source = "Schüler 2013", tolerance = Tolerance::new(16.0, 1e-5))]
     #[inline]
     pub fn perturb_normal<T: Real>(
         #[Direction] n: T::Vec3,
@@ -88,11 +85,8 @@ catalogue! {
     /// first (Gram-Schmidt). A tangent parallel to n returns `n`. The result has unit length.
     /// As the tangent approaches n the frame is ill-conditioned in any precision: the `f32`
     /// error grows as 1/sin∠(t, n).
-    #[entry(
-        formula = "normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1",
-        source = "glTF 2.0 tangent space; Mikkelsen 2008",
-        tolerance = Tolerance::new(16.0, 2e-4),
-    )]
+    #[entry(formula = "normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1",
+            source = "glTF 2.0 tangent space; Mikkelsen 2008", tolerance = Tolerance::new(16.0, 2e-4))]
     #[inline]
     pub fn perturb_normal_tangent<T: Real>(
         #[Direction] n: T::Vec3,

@@ -184,12 +184,8 @@ catalogue! {
     // The absolute bound: aces_hill and khr_pbr_neutral err by up to 6e-7 near 0, which
     // the display curve's slope there (c^(1/2.2) is steep near 0) multiplies; 1M random
     // inputs reached 6.5e-7 (aces-hill, gamma), far below an 8-bit step (2e-3).
-    #[entry(
-        formula = "encode_color(tonemap(rgb, tonemapper), transfer)",
-        source = "Hable 2010 (Uncharted 2); display gamma 2.2",
-        tolerance = Tolerance::new(24.0, 1e-5),
-        gpu_tolerance = Tolerance::new(48.0, 1e-5),
-    )]
+    #[entry(formula = "encode_color(tonemap(rgb, tonemapper), transfer)",
+            source = "Hable 2010 (Uncharted 2); display gamma 2.2", tolerance = Tolerance::new(24.0, 1e-5), gpu_tolerance = Tolerance::new(48.0, 1e-5))]
     #[inline]
     pub fn display_color<T: Real>(
         #[Radiance] rgb: T::Vec3,

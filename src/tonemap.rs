@@ -64,15 +64,10 @@ catalogue! {
     /// Evaluated over one common denominator, x (A (F − E) x + B (C F − E)) / (F (x (A x + B) + D F)),
     /// which is the same rational function without the cancellation of the − E/F near x = 0.
     /// Values lie in `[0, 0.934)`.
-    #[entry(
-        formula = "(x (A x + C B) + D E) / (x (A x + B) + D F) − E/F; A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30",
-        source = "Hable 2010",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "(x (A x + C B) + D E) / (x (A x + B) + D F) − E/F; A=0.15 B=0.50 C=0.10 D=0.20 E=0.02 F=0.30",
+            source = "Hable 2010", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn hable<T: Real>(
-        #[Radiance] x: T,
-    ) -> T {
+    pub fn hable<T: Real>(#[Radiance] x: T) -> T {
         let x = hdr_input(x);
         let (a, b, c, d, e, f) = (HABLE_A, HABLE_B, HABLE_C, HABLE_D, HABLE_E, HABLE_F);
         let num = x * (T::lit(a * (f - e)) * x + T::lit(b * (c * f - e)));
@@ -83,30 +78,20 @@ catalogue! {
     /// Uncharted 2 tone mapping, hable(2 x) / hable(11.2).
     ///
     /// Clamped above at 1: past the white point x = 5.6 the curve would exceed it.
-    #[entry(
-        formula = "min(hable(2 x) / hable(11.2), 1)",
-        source = "Hable 2010 (exposure bias 2, white point 11.2)",
-        tolerance = Tolerance::ulp(8.0),
-    )]
+    #[entry(formula = "min(hable(2 x) / hable(11.2), 1)",
+            source = "Hable 2010 (exposure bias 2, white point 11.2)", tolerance = Tolerance::ulp(8.0))]
     #[inline]
-    pub fn uncharted2<T: Real>(
-        #[Radiance] x: T,
-    ) -> T {
+    pub fn uncharted2<T: Real>(#[Radiance] x: T) -> T {
         let mapped = hable(T::lit(UNCHARTED2_EXPOSURE_BIAS) * hdr_input(x));
         (mapped / hable(T::lit(UNCHARTED2_WHITE))).min(T::ONE)
     }
 
     /// Narkowicz's fit of the ACES filmic curve, clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)
     ///. Uses no exposure pre-scale.
-    #[entry(
-        formula = "clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)",
-        source = "Narkowicz 2015",
-        tolerance = Tolerance::ulp(6.0),
-    )]
+    #[entry(formula = "clamp(x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14), 0, 1)",
+            source = "Narkowicz 2015", tolerance = Tolerance::ulp(6.0))]
     #[inline]
-    pub fn aces_narkowicz<T: Real>(
-        #[Radiance] x: T,
-    ) -> T {
+    pub fn aces_narkowicz<T: Real>(#[Radiance] x: T) -> T {
         let x = hdr_input(x);
         let num = x * (T::lit(2.51) * x + T::lit(0.03));
         let den = x * (T::lit(2.43) * x + T::lit(0.59)) + T::lit(0.14);
@@ -153,48 +138,31 @@ catalogue! {
 
     /// Stephen Hill's fitted ACES RRT + ODT with its input and output matrices, no exposure
     /// boost, saturated to `[0, 1]` [Hill 2016, BakingLab].
-    #[entry(
-        formula = "saturate(M_out · RRTAndODTFit(M_in · rgb)), RRTAndODTFit(v) = (v (v + 0.0245786) − 0.000090537) / (v (0.983729 v + 0.4329510) + 0.238081)",
-        source = "Hill 2016 (BakingLab ACES fit), no exposure boost",
-        tolerance = Tolerance::new(16.0, 6e-7),
-    )]
+    #[entry(formula = "saturate(M_out · RRTAndODTFit(M_in · rgb)), RRTAndODTFit(v) = (v (v + 0.0245786) − 0.000090537) / (v (0.983729 v + 0.4329510) + 0.238081)",
+            source = "Hill 2016 (BakingLab ACES fit), no exposure boost", tolerance = Tolerance::new(16.0, 6e-7))]
     #[inline]
-    pub fn aces_hill<T: Real>(
-        #[Radiance] rgb: T::Vec3,
-    ) -> T::Vec3 {
+    pub fn aces_hill<T: Real>(#[Radiance] rgb: T::Vec3) -> T::Vec3 {
         let v = mat3_rows::<T>(ACES_INPUT_ROWS, rgb.map(hdr_input));
         mat3_rows::<T>(ACES_OUTPUT_ROWS, v.map(rrt_and_odt_fit)).saturate()
     }
 
     /// Reinhard's global operator x / (1 + x).
-    #[entry(
-        formula = "x / (1 + x)",
-        source = "Reinhard et al. 2002",
-        tolerance = Tolerance::ulp(2.0),
-    )]
+    #[entry(formula = "x / (1 + x)",
+            source = "Reinhard et al. 2002", tolerance = Tolerance::ulp(2.0))]
     #[inline]
-    pub fn reinhard<T: Real>(
-        #[Radiance] x: T,
-    ) -> T {
+    pub fn reinhard<T: Real>(#[Radiance] x: T) -> T {
         let x = hdr_input(x);
         x / (T::ONE + x)
     }
 
-    /// Extended Reinhard x (1 + x / w²) / (1 + x), which maps the white point w to 1
-    ///.
+    /// Extended Reinhard x (1 + x / w²) / (1 + x), which maps the white point w to 1.
     ///
     /// w is clamped to `[1/HDR_CAP, HDR_CAP]`, and x to `[0, w]`: beyond w the curve exceeds 1,
     /// where the operator returns 1.
-    #[entry(
-        formula = "min(x (1 + x / w²) / (1 + x), 1)",
-        source = "Reinhard et al. 2002, eq. 4",
-        tolerance = Tolerance::ulp(5.0),
-    )]
+    #[entry(formula = "min(x (1 + x / w²) / (1 + x), 1)",
+            source = "Reinhard et al. 2002, eq. 4", tolerance = Tolerance::ulp(5.0))]
     #[inline]
-    pub fn reinhard_extended<T: Real>(
-        #[Radiance] x: T,
-        #[WhitePoint] white: T,
-    ) -> T {
+    pub fn reinhard_extended<T: Real>(#[Radiance] x: T, #[WhitePoint] white: T) -> T {
         let w = white.clamp_to(T::lit(1.0 / HDR_CAP), T::lit(HDR_CAP));
         let x = x.clamp_to(T::ZERO, w);
         (x * (T::ONE + x / (w * w)) / (T::ONE + x)).min(T::ONE)
@@ -203,15 +171,10 @@ catalogue! {
     /// The Khronos PBR Neutral tone mapper, as its specification writes it: an offset f from
     /// the smallest channel, then above peak Ks the compressed peak p_n and a blend towards
     /// white by g = 1 / (Kd (p − p_n) + 1) [Khronos 2024].
-    #[entry(
-        formula = "Khronos PBR Neutral: offset f from min(rgb), compression above peak 0.76, desaturation 0.15",
-        source = "Khronos PBR Neutral specification 2024",
-        tolerance = Tolerance::new(6.0, 2e-7),
-    )]
+    #[entry(formula = "Khronos PBR Neutral: offset f from min(rgb), compression above peak 0.76, desaturation 0.15",
+            source = "Khronos PBR Neutral specification 2024", tolerance = Tolerance::new(6.0, 2e-7))]
     #[inline]
-    pub fn khr_pbr_neutral<T: Real>(
-        #[Radiance] rgb: T::Vec3,
-    ) -> T::Vec3 {
+    pub fn khr_pbr_neutral<T: Real>(#[Radiance] rgb: T::Vec3) -> T::Vec3 {
         let c = rgb.map(hdr_input);
         let x = c.x().min(c.y()).min(c.z());
         let f90 = T::lit(PBR_NEUTRAL_F90);
@@ -242,16 +205,10 @@ catalogue! {
     /// The [`Tonemapper`] applied to a linear colour, per channel for the scalar curves.
     /// [`Tonemapper::Identity`] only clamps to `[0, HDR_CAP]`, NaN to 0: the one operator
     /// here whose result may exceed 1, for HDR output and furnace tests.
-    #[entry(
-        formula = "uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | clamp(rgb, 0, 1e18), by tonemapper",
-        source = "Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024",
-        tolerance = Tolerance::new(16.0, 6e-7),
-    )]
+    #[entry(formula = "uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | clamp(rgb, 0, 1e18), by tonemapper",
+            source = "Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024", tolerance = Tolerance::new(16.0, 6e-7))]
     #[inline]
-    pub fn tonemap<T: Real>(
-        #[Radiance] rgb: T::Vec3,
-        #[choice] tonemapper: Tonemapper,
-    ) -> T::Vec3 {
+    pub fn tonemap<T: Real>(#[Radiance] rgb: T::Vec3, #[choice] tonemapper: Tonemapper) -> T::Vec3 {
         match tonemapper {
             Tonemapper::Uncharted2 => rgb.map(uncharted2),
             Tonemapper::AcesNarkowicz => rgb.map(aces_narkowicz),

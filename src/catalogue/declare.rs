@@ -8,8 +8,7 @@
 //!
 //!     /// What the function is, its clamps and why its form was chosen.
 //!     #[entry(formula = "α² / (π ((n·h)² (α² − 1) + 1)²)",
-//!             source = "Trowbridge-Reitz 1975; Walter et al. 2007",
-//!             tolerance = Tolerance::ulp(8.0))]
+//!             source = "Trowbridge-Reitz 1975; Walter et al. 2007", tolerance = Tolerance::ulp(8.0))]
 //!     #[inline]
 //!     pub fn d_ggx<T: Real>(#[Cosine] n_dot_h: T, #[Alpha] alpha: Alpha<T>) -> T { ... }
 //! }
