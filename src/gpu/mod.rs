@@ -81,6 +81,8 @@ pub enum GpuError {
     },
     /// The results could not be read back from the device.
     ReadBack(String),
+    /// A thread panicked while it held the cached render pipeline.
+    Poisoned,
 }
 
 impl fmt::Display for GpuError {
@@ -109,6 +111,7 @@ impl fmt::Display for GpuError {
             GpuError::Render(e) => write!(f, "{e}"),
             GpuError::Pass { what, message } => write!(f, "{what}: {message}"),
             GpuError::ReadBack(m) => write!(f, "read-back: {m}"),
+            GpuError::Poisoned => f.write_str("the cached render pipeline's lock is poisoned"),
         }
     }
 }

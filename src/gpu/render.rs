@@ -154,7 +154,7 @@ impl Gpu {
             let mut cached = self
                 .render_pipeline
                 .lock()
-                .map_err(|_| GpuError::ReadBack("the render pipeline's lock is poisoned".into()))?;
+                .map_err(|_| GpuError::Poisoned)?;
             match &*cached {
                 Some((s, p)) if s == source => p.clone(),
                 _ => {
