@@ -16,8 +16,15 @@ macro_rules! gpu_struct {
     ) => {
         $(#[$meta])*
         #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+        #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
         pub struct $name { $( $(#[$fmeta])* pub $field: $ty ),* }
+
+        impl Default for $name {
+            /// All zeros, padding included.
+            fn default() -> $name {
+                $name::zeroed()
+            }
+        }
 
         impl $name {
             /// Every field's name and byte offset, in order.
@@ -73,26 +80,13 @@ gpu_struct! {
     }
 }
 
-/// `LightList` of light.wgsl: the count, then [`MAX_LIGHTS`] slots.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
-pub struct GpuLightList {
-    /// Lights in use.
-    pub count: u32,
-    /// Padding to the array's 16-byte alignment.
-    pub _pad: [u32; 3],
-    /// The slots; unused ones are zero.
-    pub lights: [GpuLight; MAX_LIGHTS],
-}
-
-impl GpuLightList {
-    /// Every field's name and byte offset, in order.
-    #[allow(dead_code)]
-    pub const FIELDS: &'static [(&'static str, usize)] = &[
-        ("count", core::mem::offset_of!(GpuLightList, count)),
-        ("_pad", core::mem::offset_of!(GpuLightList, _pad)),
-        ("lights", core::mem::offset_of!(GpuLightList, lights)),
-    ];
+gpu_struct! {
+    /// `LightList` of light.wgsl: the count, then [`MAX_LIGHTS`] slots (unused ones zero).
+    pub struct GpuLightList {
+        pub count: u32,
+        pub _pad: [u32; 3],
+        pub lights: [GpuLight; MAX_LIGHTS],
+    }
 }
 
 gpu_struct! {

@@ -4,8 +4,6 @@ use std::time::Instant;
 
 use wgpu::util::DeviceExt;
 
-use bytemuck::Zeroable;
-
 use super::layout::{
     GpuFrame, GpuLight, GpuLightList, GpuMaterialFactors, GpuObject, GpuShadeOptions,
 };
@@ -44,7 +42,7 @@ fn frame(scene: &Scene, env: &Environment, view: &View) -> GpuFrame {
 
 /// `LightList` of light.wgsl: the count, then every slot (unused ones zero).
 fn light_list(lights: &[PunctualLight<f32>]) -> GpuLightList {
-    let mut list = GpuLightList::zeroed();
+    let mut list = GpuLightList::default();
     let count = lights.len().min(MAX_LIGHTS);
     list.count = count as u32;
     for (slot, l) in list.lights.iter_mut().zip(&lights[..count]) {
