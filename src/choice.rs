@@ -71,10 +71,6 @@ macro_rules! choice {
                 }
             }
 
-            /// The variant of this name, if any.
-            pub fn from_name(name: &str) -> Option<$name> {
-                Self::ALL.iter().copied().find(|c| c.name() == name)
-            }
         }
 
         impl Default for $name {

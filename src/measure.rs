@@ -96,21 +96,41 @@ pub fn cpu_f32(entry: &Entry, batch: &Batch) -> Result<Stats, InputError> {
         });
     }
     let (reference, values) = evaluate(entry, batch);
-    let n = entry.output.len();
+    Ok(compare(
+        0..batch.len(),
+        entry.output.len(),
+        &values,
+        &reference,
+        &entry.tolerance,
+    ))
+}
+
+/// The statistics of `f32` results against the `f64` reference: `values` holds `components`
+/// per row for the rows `rows` yields, in order; `reference` holds every row of the batch.
+pub fn compare(
+    rows: impl IntoIterator<Item = usize>,
+    components: usize,
+    values: &[f32],
+    reference: &[f64],
+    tolerance: &Tolerance,
+) -> Stats {
     let mut stats = Stats::default();
-    let mut widened = vec![0.0; n];
-    for i in 0..batch.len() {
-        for (w, v) in widened.iter_mut().zip(&values[i * n..(i + 1) * n]) {
+    let mut widened = vec![0.0; components];
+    for (k, row) in rows.into_iter().enumerate() {
+        for (w, v) in widened
+            .iter_mut()
+            .zip(&values[k * components..(k + 1) * components])
+        {
             *w = *v as f64;
         }
         stats.add(
-            i,
+            row,
             &widened,
-            &reference[i * n..(i + 1) * n],
-            &entry.tolerance,
+            &reference[row * components..(row + 1) * components],
+            tolerance,
         );
     }
-    Ok(stats)
+    stats
 }
 
 /// The `f64` reference (flattened) and the CPU `f32` results of `entry` on every row of

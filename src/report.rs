@@ -4,7 +4,7 @@
 
 use crate::catalogue::{Entry, Tolerance};
 use crate::inputs::Batch;
-use crate::measure::Stats;
+use crate::measure::compare;
 
 /// Largest error between two sets of results, in the terms of [`crate::measure`].
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -27,7 +27,7 @@ pub struct ErrorReport {
 
 impl ErrorReport {
     /// Compares `values` (flattened, `components` per row, one row per entry of `rows`)
-    /// with `reference` (flattened over all of `batch`), through [`Stats`].
+    /// with `reference` (flattened over all of `batch`), through [`compare`].
     pub(crate) fn measure(
         batch: &Batch,
         rows: &[usize],
@@ -37,25 +37,23 @@ impl ErrorReport {
         cpu_f32: Option<&[f32]>,
         tolerance: &Tolerance,
     ) -> ErrorReport {
-        let mut stats = Stats::default();
-        let mut identical = 0usize;
-        let mut widened = vec![0.0; components];
-        for (k, &row) in rows.iter().enumerate() {
-            let got = &values[k * components..(k + 1) * components];
-            for (w, v) in widened.iter_mut().zip(got) {
-                *w = *v as f64;
-            }
-            stats.add(
-                row,
-                &widened,
-                &reference[row * components..(row + 1) * components],
-                tolerance,
-            );
-            if let Some(cpu) = cpu_f32 {
-                let cpu = &cpu[row * components..(row + 1) * components];
-                identical += cpu.iter().zip(got).all(|(a, b)| a.to_bits() == b.to_bits()) as usize;
-            }
-        }
+        let stats = compare(
+            rows.iter().copied(),
+            components,
+            values,
+            reference,
+            tolerance,
+        );
+        let identical = cpu_f32.map_or(0, |cpu| {
+            rows.iter()
+                .enumerate()
+                .filter(|&(k, &row)| {
+                    let got = &values[k * components..(k + 1) * components];
+                    let cpu = &cpu[row * components..(row + 1) * components];
+                    cpu.iter().zip(got).all(|(a, b)| a.to_bits() == b.to_bits())
+                })
+                .count()
+        });
         let worst_input = stats.worst_row.map_or_else(Vec::new, |row| {
             let (reals, uints) = batch.row(row);
             reals
