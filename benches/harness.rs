@@ -2,12 +2,14 @@
 //!
 //! For a few catalogue functions: the fixed cost of one run (shader build, pipeline, bind
 //! group, one dispatch and its read-back, measured on a single row) and the throughput of the
-//! compute path on a million rows; then the whole catalogue as `refshade check` runs it.
+//! compute path on a million rows; the time from command to verdict of a user's shader
+//! (`refshade check --shader`) at a million inputs, split into shader build, GPU and reference;
+//! then the whole catalogue as `refshade check` runs it.
 
 use std::time::Instant;
 
 use refshade::catalogue::{self, CATALOGUE};
-use refshade::gpu::{self, Gpu, Plan, Signature};
+use refshade::gpu::{self, Custom, Gpu, Plan, Signature};
 use refshade::inputs;
 use refshade::wgsl;
 
@@ -41,13 +43,14 @@ fn main() {
         let sig = Signature::of(entry);
         let plan = Plan::default();
         let one = inputs::random(entry.args, 1, 1);
-        let (million, _) = gpu::plan_inputs(
+        let million = gpu::plan_inputs(
             entry.args,
             &Plan {
                 count: 1_000_000,
                 ..plan
             },
-        );
+        )
+        .domain;
         let fixed = median(
             (0..5)
                 .map(|_| {
@@ -73,6 +76,25 @@ fn main() {
             fixed * 1e3,
             full * 1e3,
             rate
+        );
+    }
+    let user = include_str!("../tests/shaders/ggx_factored.wgsl");
+    let d_ggx = catalogue::find("d_ggx").unwrap();
+    for _ in 0..2 {
+        let t = Instant::now();
+        let custom = Custom::against(d_ggx, user)
+            .call("D_GGX(alpha, n_dot_h)")
+            .narrow("alpha", 0.002, 1.0)
+            .build()
+            .unwrap();
+        let read_s = t.elapsed().as_secs_f64();
+        let r = gpu.check_custom(&custom, &Plan::default()).unwrap();
+        let total = t.elapsed().as_secs_f64();
+        println!(
+            "check --shader ggx_factored.wgsl --against d_ggx, {} inputs: {total:.2} s to the verdict \
+             (reading the shader {read_s:.3} s, shader build {:.3} s, GPU {:.3} s, reference {:.3} s, \
+             the rest: inputs, edges, literal and hostile paths, statistics)",
+            r.count, r.timing.build_s, r.timing.run_s, r.timing.reference_s
         );
     }
     let t = Instant::now();

@@ -109,20 +109,39 @@ impl SplitMix64 {
     }
 }
 
-/// The slots of the arguments, each with its domain, and the argument's default for options.
-fn slot_domains(args: &[Arg]) -> Vec<(Domain, Option<u32>)> {
+/// The argument of each slot (a vector's components share theirs).
+fn slot_args(args: &[Arg]) -> Vec<&Arg> {
     args.iter()
-        .flat_map(|a| std::iter::repeat_n((a.domain, a.default), a.shape.len()))
+        .flat_map(|a| std::iter::repeat_n(a, a.shape.len()))
         .collect()
 }
 
+/// The sample counts of the grid and the random rows: cheap ones, powers of two and not.
+/// The costly counts (the default, 4,096 and 100,000) are edge cases, a few rows each.
+const SAMPLE_COUNTS: [u32; 7] = [1, 2, 3, 5, 8, 13, 16];
+
+/// The sample counts of `arg` inside its range, the cheap ones of [`SAMPLE_COUNTS`].
+fn sample_counts(arg: &Arg) -> Vec<f64> {
+    let (lo, hi) = arg.range();
+    let v: Vec<f64> = SAMPLE_COUNTS
+        .iter()
+        .map(|n| f64::from(*n))
+        .filter(|n| (lo..=hi).contains(n))
+        .collect();
+    if v.is_empty() {
+        vec![lo]
+    } else {
+        v
+    }
+}
+
 /// The values a grid takes along one slot, `k` of them where the domain is continuous.
-fn grid_axis(domain: Domain, default: Option<u32>, k: usize) -> Vec<f64> {
-    let (lo, hi) = domain.range();
-    match (domain, default) {
-        (Domain::Choice(names), _) => (0..names.len()).map(|i| i as f64).collect(),
-        (Domain::SampleCount, Some(d)) => vec![d as f64],
-        (Domain::Radiance, _) => {
+fn grid_axis(arg: &Arg, k: usize) -> Vec<f64> {
+    let (lo, hi) = arg.range();
+    match arg.domain {
+        Domain::Choice(names) => (0..names.len()).map(|i| i as f64).collect(),
+        Domain::SampleCount => sample_counts(arg),
+        Domain::Radiance if lo == 0.0 => {
             // 0, then log-spaced from 1e-4 to the top of the range.
             let mut v = vec![0.0];
             v.extend(
@@ -130,7 +149,7 @@ fn grid_axis(domain: Domain, default: Option<u32>, k: usize) -> Vec<f64> {
             );
             v
         }
-        (Domain::SampleIndex | Domain::SampleCount, _) => (0..k)
+        Domain::SampleIndex => (0..k)
             .map(|i| (lo + (hi - lo) * i as f64 / (k - 1) as f64).round())
             .collect(),
         _ => (0..k)
@@ -166,16 +185,14 @@ fn cartesian(axes: &[Vec<f64>], mut emit: impl FnMut(&[f64])) {
 /// slots share the budget evenly (at least 2 values each), choices take every value, and a
 /// sample count with a default keeps it.
 pub fn grid(args: &[Arg], budget: usize) -> Batch {
-    let slots = slot_domains(args);
-    let fixed = |d: Domain, default: Option<u32>| {
-        matches!(d, Domain::Choice(_)) || (d == Domain::SampleCount && default.is_some())
-    };
+    let slots = slot_args(args);
+    let fixed = |a: &Arg| matches!(a.domain, Domain::Choice(_) | Domain::SampleCount);
     let fixed_points: usize = slots
         .iter()
-        .filter(|(d, o)| fixed(*d, *o))
-        .map(|(d, o)| grid_axis(*d, *o, 2).len())
+        .filter(|a| fixed(a))
+        .map(|a| grid_axis(a, 2).len())
         .product();
-    let free = slots.iter().filter(|(d, o)| !fixed(*d, *o)).count() as i32;
+    let free = slots.iter().filter(|a| !fixed(a)).count() as i32;
     let k = if free == 0 {
         1
     } else {
@@ -185,7 +202,7 @@ pub fn grid(args: &[Arg], budget: usize) -> Batch {
             .max(2.0) as usize
     };
     // With more continuous slots than the budget affords two values each, the first
-    // log2(budget) of them take two values and the rest sit at their domain's midpoint.
+    // log2(budget) of them take two values and the rest sit at their range's midpoint.
     let per_point = (budget / fixed_points.max(1)).max(1);
     let varied = if k == 2 {
         (usize::BITS - 1 - per_point.leading_zeros()) as usize
@@ -195,16 +212,16 @@ pub fn grid(args: &[Arg], budget: usize) -> Batch {
     let mut free_seen = 0;
     let axes: Vec<Vec<f64>> = slots
         .iter()
-        .map(|(d, o)| {
-            if fixed(*d, *o) {
-                return grid_axis(*d, *o, k);
+        .map(|a| {
+            if fixed(a) {
+                return grid_axis(a, k);
             }
             free_seen += 1;
             if free_seen > varied {
-                let (lo, hi) = d.range();
+                let (lo, hi) = a.range();
                 vec![(lo + hi) / 2.0]
             } else {
-                grid_axis(*d, *o, k)
+                grid_axis(a, k)
             }
         })
         .collect();
@@ -216,13 +233,7 @@ pub fn grid(args: &[Arg], budget: usize) -> Batch {
 /// Every combination of the arguments' in-domain edge cases (docs/SPEC.md's table, within the
 /// domain); a vector argument takes each edge value in all its components.
 pub fn edges(args: &[Arg]) -> Batch {
-    let per_arg: Vec<Vec<f64>> = args
-        .iter()
-        .map(|a| match (a.domain, a.default) {
-            (Domain::SampleCount, Some(d)) => vec![d as f64],
-            (d, _) => d.edges().to_vec(),
-        })
-        .collect();
+    let per_arg: Vec<Vec<f64>> = args.iter().map(Arg::edges).collect();
     let mut batch = Batch::new(args);
     let mut push = |values: &[f64]| {
         let slots: Vec<f64> = args
@@ -258,29 +269,35 @@ pub fn edges(args: &[Arg]) -> Batch {
 /// The most edge-case combinations [`edges`] enumerates in full.
 const MAX_EDGE_COMBINATIONS: usize = 1 << 16;
 
-fn random_in(domain: Domain, default: Option<u32>, rng: &mut SplitMix64) -> f64 {
-    let (lo, hi) = domain.range();
-    match (domain, default) {
-        (Domain::Choice(names), _) => rng.below(names.len()) as f64,
-        (Domain::SampleCount, Some(d)) => d as f64,
-        (Domain::SampleIndex, _) => rng.below(1 << 24) as f64,
-        (Domain::SampleCount, None) => (1 + rng.below(1 << 24)) as f64,
+fn random_in(arg: &Arg, rng: &mut SplitMix64) -> f64 {
+    let (lo, hi) = arg.range();
+    match arg.domain {
+        Domain::Choice(names) => rng.below(names.len()) as f64,
+        Domain::SampleCount => {
+            let counts = sample_counts(arg);
+            counts[rng.below(counts.len())]
+        }
+        // Indices range over 2²⁴ unless narrowed, for reverseBits' high bits.
+        Domain::SampleIndex if arg.narrowed.is_none() => rng.below(1 << 24) as f64,
+        Domain::SampleIndex => lo + rng.below((hi - lo) as usize + 1) as f64,
         // Half uniform, half log-uniform down to 1e-6, so that both the toe and the
         // shoulder are covered.
-        (Domain::Radiance, _) if rng.below(2) == 0 => 1e-6 * (hi / 1e-6f64).powf(rng.next_f64()),
+        Domain::Radiance if lo == 0.0 && rng.below(2) == 0 => {
+            1e-6 * (hi / 1e-6f64).powf(rng.next_f64())
+        }
         _ => lo + (hi - lo) * rng.next_f64(),
     }
 }
 
-/// `count` seeded random points inside the domain of every slot.
+/// `count` seeded random points inside the range of every slot.
 pub fn random(args: &[Arg], seed: u64, count: usize) -> Batch {
-    let slots = slot_domains(args);
+    let slots = slot_args(args);
     let mut rng = SplitMix64::new(seed);
     let mut batch = Batch::new(args);
     let mut row = vec![0.0; slots.len()];
     for _ in 0..count {
-        for (value, (d, o)) in row.iter_mut().zip(&slots) {
-            *value = random_in(*d, *o, &mut rng);
+        for (value, a) in row.iter_mut().zip(&slots) {
+            *value = random_in(a, &mut rng);
         }
         batch.push_slots(args, &row);
     }
@@ -289,12 +306,19 @@ pub fn random(args: &[Arg], seed: u64, count: usize) -> Batch {
 
 /// The hostile table: each slot in turn takes every hostile value of its domain while the
 /// others sit at in-domain edges, then `count` seeded rows drawn from the hostile values of
-/// every slot at once. Sample counts stay at most 4096 so that a row stays cheap.
+/// every slot at once. Sample counts stay at most 4096 so that a row stays cheap; 0 is among
+/// them.
 pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
-    let slots = slot_domains(args);
-    let pool = |d: Domain| -> Vec<f64> {
-        let mut v: Vec<f64> = d.hostile().iter().chain(d.edges()).copied().collect();
-        if d == Domain::SampleCount {
+    let slots = slot_args(args);
+    let pool = |a: &Arg| -> Vec<f64> {
+        let mut v: Vec<f64> = a
+            .domain
+            .hostile()
+            .iter()
+            .copied()
+            .chain(a.edges())
+            .collect();
+        if a.domain == Domain::SampleCount {
             v.retain(|x| *x <= 4096.0);
         }
         v
@@ -304,16 +328,16 @@ pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
         .map(|b| {
             slots
                 .iter()
-                .map(|(d, _)| {
-                    let e = d.edges();
-                    e[(b * (e.len() - 1)) / 2]
+                .map(|a| {
+                    let e = a.edges();
+                    e[(b * (e.len() - 1)) / 2].min(4096.0)
                 })
                 .collect()
         })
         .collect();
     for base in &bases {
-        for (s, (d, _)) in slots.iter().enumerate() {
-            for v in pool(*d) {
+        for (s, a) in slots.iter().enumerate() {
+            for v in pool(a) {
                 let mut row = base.clone();
                 row[s] = v;
                 batch.push_slots(args, &row);
@@ -324,14 +348,41 @@ pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
     for _ in 0..count {
         let row: Vec<f64> = slots
             .iter()
-            .map(|(d, _)| {
-                let p = pool(*d);
+            .map(|a| {
+                let p = pool(a);
                 p[rng.below(p.len())]
             })
             .collect();
         batch.push_slots(args, &row);
     }
     batch
+}
+
+/// What to do with the hostile table's verdict.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum HostilePolicy {
+    /// Do not run it.
+    Skip,
+    /// Run it and report its verdict, which does not count towards the overall pass.
+    #[default]
+    Report,
+    /// Run it, and fail the check when its verdict fails.
+    Fail,
+}
+
+impl HostilePolicy {
+    /// Every policy, as the command line names them.
+    pub const NAMES: [&'static str; 3] = ["skip", "report", "fail"];
+
+    /// The policy of a `--hostile` word.
+    pub fn from_name(name: &str) -> Option<HostilePolicy> {
+        match name {
+            "skip" => Some(HostilePolicy::Skip),
+            "report" => Some(HostilePolicy::Report),
+            "fail" => Some(HostilePolicy::Fail),
+            _ => None,
+        }
+    }
 }
 
 /// What to run: how many inputs, from which seed, on which stages.
@@ -343,9 +394,8 @@ pub struct Plan {
     pub seed: u64,
     /// Also run the fragment-stage path.
     pub fragment: bool,
-    /// Sample counts (`samples` options) are capped at this during GPU runs, so that a
-    /// million rows of `dfg` stay cheap; the code path is the same.
-    pub max_samples: u32,
+    /// Whether the hostile table runs, and whether its verdict counts.
+    pub hostile: HostilePolicy,
 }
 
 impl Default for Plan {
@@ -354,37 +404,48 @@ impl Default for Plan {
             count: 1_000_000,
             seed: 0x5EED,
             fragment: false,
-            max_samples: 16,
+            hostile: HostilePolicy::Report,
         }
     }
 }
 
-/// The inputs of a plan: a grid over a quarter of the rows, the edge cases, and seeded
-/// random rows for the rest; then the hostile table (checked for finiteness only).
-pub fn plan_inputs(args: &[Arg], plan: &Plan) -> (Batch, Batch) {
-    let mut batch = grid(args, plan.count / 4);
-    batch.extend(&edges(args));
-    let rest = plan.count.saturating_sub(batch.len());
-    batch.extend(&random(args, plan.seed, rest));
-    let mut hostile = hostile(args, plan.seed ^ 0xBAD, 2000);
-    for b in [&mut batch, &mut hostile] {
-        cap_samples(args, b, plan.max_samples);
-    }
-    (batch, hostile)
+/// The inputs of a plan, by verdict.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Planned {
+    /// A grid over a quarter of the rows and seeded random rows for the rest, all inside the
+    /// arguments' ranges: the accuracy verdict's inputs.
+    pub domain: Batch,
+    /// Every combination of the in-range edge cases (or a cover of them when there are
+    /// too many).
+    pub edges: Batch,
+    /// The hostile table: out-of-domain and non-finite values, and the limits of `f32`.
+    pub hostile: Batch,
 }
 
-fn cap_samples(args: &[Arg], batch: &mut Batch, max: u32) {
-    let uint_domains: Vec<_> = args
-        .iter()
-        .filter(|a| a.shape == Shape::Uint)
-        .map(|a| a.domain)
-        .collect();
-    if batch.uint_slots == 0 {
-        return;
+impl Planned {
+    /// The domain rows, then the edge cases, in one batch.
+    pub fn domain_and_edges(&self) -> Batch {
+        let mut b = self.domain.clone();
+        b.extend(&self.edges);
+        b
     }
-    for (k, u) in batch.uints.iter_mut().enumerate() {
-        if uint_domains[k % batch.uint_slots] == Domain::SampleCount {
-            *u = (*u).clamp(1, max.max(1));
-        }
+}
+
+/// The inputs of a plan: a grid over a quarter of the rows, seeded random rows for the rest
+/// of `count` after the edge cases, the edge cases, and the hostile table.
+pub fn plan_inputs(args: &[Arg], plan: &Plan) -> Planned {
+    let edges = edges(args);
+    let mut domain = grid(args, plan.count / 4);
+    let rest = plan.count.saturating_sub(domain.len() + edges.len());
+    domain.extend(&random(args, plan.seed, rest));
+    let hostile = if plan.hostile == HostilePolicy::Skip {
+        Batch::new(args)
+    } else {
+        hostile(args, plan.seed ^ 0xBAD, 2000)
+    };
+    Planned {
+        domain,
+        edges,
+        hostile,
     }
 }

@@ -34,42 +34,74 @@ pub fn error_of(value: f64, reference: f64) -> (f64, f64, f64) {
     (abs / ulp_f32(reference), abs, rel)
 }
 
-/// The worst errors seen over a batch, and where.
+/// The worst errors seen over a batch, and where. Rows whose result is non-finite (or whose
+/// reference is) and differs from the reference are counted in `nonfinite` and kept out of
+/// the error figures, so that one NaN on an edge does not hide the error everywhere else.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Stats {
     /// Rows measured.
     pub count: usize,
-    /// Largest absolute error.
+    /// Largest absolute error over finite results.
     pub max_abs: f64,
-    /// Largest relative error (over components with a nonzero reference).
+    /// Largest relative error (over finite results with a nonzero reference).
     pub max_rel: f64,
-    /// Largest error in ULPs of `f32`.
+    /// Largest error in ULPs of `f32` over finite results.
     pub max_ulp: f64,
     /// Largest error in ULPs among the components that the tolerance's absolute bound does
     /// not already admit: the figure a ULP bound has to cover.
     pub max_ulp_beyond_abs: f64,
-    /// Rows outside the tolerance.
+    /// Rows with a finite result outside the tolerance.
     pub failures: usize,
-    /// The row of the largest `max_ulp_beyond_abs` (or of the largest ULP error).
+    /// Rows where the result or the reference is NaN or infinite and the two differ.
+    pub nonfinite: usize,
+    /// The finite row of the largest `max_ulp_beyond_abs` (or of the largest ULP error).
     pub worst_row: Option<usize>,
+    /// The first row counted in `nonfinite`.
+    pub first_nonfinite: Option<usize>,
+    /// Each finite row's largest error in ULPs (over its components), in row order, for
+    /// [`Stats::percentile`].
+    pub row_ulps: Vec<f32>,
 }
 
 impl Stats {
-    /// Whether every row was within the tolerance.
+    /// Whether every row was finite where its reference is and within the tolerance.
     pub fn pass(&self) -> bool {
-        self.failures == 0
+        self.failures == 0 && self.nonfinite == 0
+    }
+
+    /// The `p`-quantile (0 to 1) of the finite rows' ULP errors, by the nearest rank; 0 when
+    /// there are none.
+    pub fn percentile(&self, p: f64) -> f64 {
+        if self.row_ulps.is_empty() {
+            return 0.0;
+        }
+        let mut sorted = self.row_ulps.clone();
+        let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
+        let (_, v, _) = sorted.select_nth_unstable_by(rank, |a, b| a.total_cmp(b));
+        f64::from(*v)
     }
 
     /// Adds one result's components against the reference's.
     pub fn add(&mut self, row: usize, values: &[f64], reference: &[f64], tolerance: &Tolerance) {
         self.count += 1;
+        let errors: Vec<(f64, f64, f64)> = values
+            .iter()
+            .zip(reference)
+            .map(|(v, r)| error_of(*v, *r))
+            .collect();
+        if errors.iter().any(|e| e.0.is_infinite()) {
+            self.nonfinite += 1;
+            self.first_nonfinite.get_or_insert(row);
+            return;
+        }
         let mut failed = false;
-        for (v, r) in values.iter().zip(reference) {
-            let (ulp, abs, rel) = error_of(*v, *r);
+        let mut row_ulp = 0.0f64;
+        for (ulp, abs, rel) in errors {
             if rel.is_finite() {
                 self.max_rel = self.max_rel.max(rel);
             }
             self.max_abs = self.max_abs.max(abs);
+            row_ulp = row_ulp.max(ulp);
             if ulp > self.max_ulp {
                 self.max_ulp = ulp;
                 if self.max_ulp_beyond_abs == 0.0 {
@@ -82,6 +114,7 @@ impl Stats {
             }
             failed |= !tolerance.admits(ulp, abs);
         }
+        self.row_ulps.push(row_ulp as f32);
         self.failures += failed as usize;
     }
 }
@@ -207,5 +240,27 @@ mod tests {
         s.add(2, &[1e-10], &[0.0], &tol);
         assert_eq!((s.failures, s.worst_row, s.count), (1, Some(1), 3));
         assert_eq!(s.max_ulp_beyond_abs, 3.0);
+        // A NaN is counted apart and leaves the worst finite row where it was.
+        s.add(3, &[f64::NAN], &[1.0], &tol);
+        assert_eq!(
+            (s.nonfinite, s.first_nonfinite, s.worst_row),
+            (1, Some(3), Some(1))
+        );
+        assert_eq!(s.max_ulp_beyond_abs, 3.0);
+        assert!(!s.pass());
+    }
+
+    #[test]
+    fn percentiles_are_nearest_rank() {
+        let tol = Tolerance::ulp(1000.0);
+        let mut s = Stats::default();
+        for k in 1..=1000 {
+            let v = 1.0 + k as f64 * f32::EPSILON as f64;
+            s.add(k, &[v], &[1.0], &tol);
+        }
+        assert_eq!(s.percentile(0.5), 500.0);
+        assert_eq!(s.percentile(0.99), 990.0);
+        assert_eq!(s.percentile(0.999), 999.0);
+        assert_eq!(s.percentile(1.0), 1000.0);
     }
 }

@@ -4,11 +4,17 @@
 //! evaluation meets the run-time path), and a fragment shader over a full-screen triangle.
 //!
 //! Nothing here needs an adapter, so the wrappers are tested (validated by naga) without one;
-//! [`crate::gpu`] runs them. The wrappers bind group 0, bindings 0 to 3, and name their own
-//! items `refshade_*`: a function under test must not use either.
+//! [`crate::gpu`] runs them. The wrappers bind bindings 0 to 3 of [`Signature::group`] (0 for
+//! the catalogue; for a user's shader, the first group its source leaves free) and name their
+//! own items with the reserved prefix [`HARNESS_PREFIX`]: a shader under test must use
+//! neither.
 
 use crate::catalogue::{Arg, Entry, Shape};
 use crate::inputs::Batch;
+
+/// The prefix of every name the harness adds to a shader; a shader under test must not
+/// declare a name that starts with it.
+pub const HARNESS_PREFIX: &str = "refshade_harness_";
 
 /// The signature of a WGSL function under test.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,16 +25,24 @@ pub struct Signature {
     pub args: Vec<Arg>,
     /// Its result type.
     pub output: Shape,
+    /// The bind group of the harness's own bindings (0 to 3), one the source does not use.
+    pub group: u32,
 }
 
 impl Signature {
+    /// A signature whose harness bindings are in group 0.
+    pub fn new(name: impl Into<String>, args: Vec<Arg>, output: Shape) -> Signature {
+        Signature {
+            name: name.into(),
+            args,
+            output,
+            group: 0,
+        }
+    }
+
     /// The signature of a catalogue entry.
     pub fn of(entry: &Entry) -> Signature {
-        Signature {
-            name: entry.name.to_string(),
-            args: entry.args.to_vec(),
-            output: entry.output,
-        }
+        Signature::new(entry.name, entry.args.to_vec(), entry.output)
     }
 
     /// Reals per row.
@@ -84,21 +98,30 @@ impl Signature {
 /// bindings, and (as `body`) the row's indices and the call into `result`.
 fn wrapper_parts(library: &str, sig: &Signature, kind: &str) -> (String, String) {
     let (rs, us, os) = (sig.real_slots(), sig.uint_slots(), sig.output.len());
+    let g = sig.group;
     let mut head = format!(
         "{library}\n// ---- refshade harness: {kind} wrapper for {} ----\n",
         sig.name
     );
-    head.push_str("struct RefshadeParams { count: u32, width: u32, pad0: u32, pad1: u32 }\n");
-    head.push_str("@group(0) @binding(0) var<uniform> refshade_params: RefshadeParams;\n");
+    head.push_str(
+        "struct refshade_harness_Params { count: u32, width: u32, pad0: u32, pad1: u32 }\n",
+    );
+    head.push_str(&format!(
+        "@group({g}) @binding(0) var<uniform> refshade_harness_params: refshade_harness_Params;\n"
+    ));
     if rs > 0 {
-        head.push_str("@group(0) @binding(1) var<storage, read> refshade_reals: array<f32>;\n");
+        head.push_str(&format!(
+            "@group({g}) @binding(1) var<storage, read> refshade_harness_reals: array<f32>;\n"
+        ));
     }
     if us > 0 {
-        head.push_str("@group(0) @binding(2) var<storage, read> refshade_uints: array<u32>;\n");
+        head.push_str(&format!(
+            "@group({g}) @binding(2) var<storage, read> refshade_harness_uints: array<u32>;\n"
+        ));
     }
     let call = sig.call(
-        |k| format!("refshade_reals[r + {k}u]"),
-        |k| format!("refshade_uints[u + {k}u]"),
+        |k| format!("refshade_harness_reals[r + {k}u]"),
+        |k| format!("refshade_harness_uints[u + {k}u]"),
     );
     let body = format!("    let r = i * {rs}u;\n    let u = i * {us}u;\n    let o = i * {os}u;\n    let result = {call};\n");
     (head, body)
@@ -107,20 +130,28 @@ fn wrapper_parts(library: &str, sig: &Signature, kind: &str) -> (String, String)
 /// The compute wrapper: one invocation per row, inputs from storage buffers.
 pub fn compute_wrapper(library: &str, sig: &Signature) -> String {
     let (mut s, body) = wrapper_parts(library, sig, "compute");
-    s.push_str("@group(0) @binding(3) var<storage, read_write> refshade_out: array<f32>;\n");
-    s.push_str("@compute @workgroup_size(64)\nfn refshade_main(@builtin(global_invocation_id) gid: vec3<u32>) {\n");
-    s.push_str("    let i = gid.x;\n    if i >= refshade_params.count { return; }\n");
+    s.push_str(&output_binding(sig));
+    s.push_str("@compute @workgroup_size(64)\nfn refshade_harness_main(@builtin(global_invocation_id) gid: vec3<u32>) {\n");
+    s.push_str("    let i = gid.x;\n    if i >= refshade_harness_params.count { return; }\n");
     s.push_str(&body);
     for (k, c) in sig.components().iter().enumerate() {
-        s.push_str(&format!("    refshade_out[o + {k}u] = {c};\n"));
+        s.push_str(&format!("    refshade_harness_out[o + {k}u] = {c};\n"));
     }
     s.push_str("}\n");
     s
 }
 
-/// The vertex stage of a full-screen triangle, `refshade_vs`.
+/// The result buffer, binding 3 of the harness's group.
+fn output_binding(sig: &Signature) -> String {
+    format!(
+        "@group({}) @binding(3) var<storage, read_write> refshade_harness_out: array<f32>;\n",
+        sig.group
+    )
+}
+
+/// The vertex stage of a full-screen triangle, `refshade_harness_vs`.
 pub const FULL_SCREEN_VERTEX: &str = "@vertex
-fn refshade_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {
+fn refshade_harness_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {
     let p = vec2<f32>(f32((v << 1u) & 2u), f32(v & 2u));
     return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
 }
@@ -131,9 +162,9 @@ fn refshade_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {
 pub fn fragment_wrapper(library: &str, sig: &Signature) -> String {
     let (mut s, body) = wrapper_parts(library, sig, "fragment");
     s.push_str(FULL_SCREEN_VERTEX);
-    s.push_str("@fragment\nfn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {\n");
-    s.push_str("    let i = u32(frag.y) * refshade_params.width + u32(frag.x);\n");
-    s.push_str("    if i >= refshade_params.count { return vec4<f32>(0.0); }\n");
+    s.push_str("@fragment\nfn refshade_harness_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {\n");
+    s.push_str("    let i = u32(frag.y) * refshade_harness_params.width + u32(frag.x);\n");
+    s.push_str("    if i >= refshade_harness_params.count { return vec4<f32>(0.0); }\n");
     s.push_str(&body);
     let mut c: Vec<String> = sig.components().iter().map(|c| c.to_string()).collect();
     c.resize(4, "0.0".to_string());
@@ -147,17 +178,20 @@ fn f32_literal(x: f32) -> Option<String> {
     x.is_finite().then(|| format!("{x:e}f"))
 }
 
-/// The literal wrapper: a single invocation that calls the function on each row with its
-/// arguments spelled as WGSL literals. Returns the shader and the rows it kept (those with
-/// finite reals).
+/// The literal wrapper: one invocation per row (workgroup `k` runs row `k`), each calling the
+/// function with its arguments spelled as WGSL literals. One invocation per row, because a
+/// driver may bound the work of one invocation (see `llvmpipe-loop-limit` in
+/// [`crate::catalogue::KNOWN_DEFECTS`]): 64 rows in one invocation of a loop-heavy function
+/// would meet that bound where no single call does. Returns the shader and the rows it kept
+/// (those with finite reals); dispatch one workgroup per kept row.
 pub fn literal_wrapper(library: &str, sig: &Signature, batch: &Batch) -> (String, Vec<usize>) {
     let os = sig.output.len();
     let mut s = format!(
         "{library}\n// ---- refshade harness: literal wrapper for {} ----\n",
         sig.name
     );
-    s.push_str("@group(0) @binding(3) var<storage, read_write> refshade_out: array<f32>;\n");
-    s.push_str("@compute @workgroup_size(1)\nfn refshade_main() {\n");
+    s.push_str(&output_binding(sig));
+    s.push_str("@compute @workgroup_size(1)\nfn refshade_harness_main(@builtin(workgroup_id) wid: vec3<u32>) {\n    switch wid.x {\n");
     let mut kept = Vec::new();
     for i in 0..batch.len() {
         let (reals, uints) = batch.row(i);
@@ -165,13 +199,19 @@ pub fn literal_wrapper(library: &str, sig: &Signature, batch: &Batch) -> (String
         let Some(literals) = literals else { continue };
         let call = sig.call(|k| literals[k].clone(), |k| format!("{}u", uints[k]));
         let o = kept.len() * os;
-        s.push_str(&format!("    {{\n        let result = {call};\n"));
+        s.push_str(&format!(
+            "        case {}u: {{\n            let result = {call};\n",
+            kept.len()
+        ));
         for (k, c) in sig.components().iter().enumerate() {
-            s.push_str(&format!("        refshade_out[{}u] = {c};\n", o + k));
+            s.push_str(&format!(
+                "            refshade_harness_out[{}u] = {c};\n",
+                o + k
+            ));
         }
-        s.push_str("    }\n");
+        s.push_str("        }\n");
         kept.push(i);
     }
-    s.push_str("}\n");
+    s.push_str("        default: {}\n    }\n}\n");
     (s, kept)
 }

@@ -228,7 +228,7 @@ fn every_harness_wrapper_validates_without_an_adapter() {
         let sig = Signature::of(entry);
         validate(entry.name, &compute_wrapper(&library, &sig));
         validate(entry.name, &fragment_wrapper(&library, &sig));
-        let (batch, _) = plan_inputs(entry.args, &plan);
+        let batch = plan_inputs(entry.args, &plan).domain;
         let (source, kept) = literal_wrapper(&library, &sig, &batch);
         assert!(!kept.is_empty(), "{}: no literal rows", entry.name);
         validate(entry.name, &source);

@@ -1,4 +1,5 @@
-//! `refshade check`: the GPU parity harness over the whole catalogue.
+//! `refshade check`: the GPU parity harness over the whole catalogue, or (with `--shader`)
+//! over a user's shader against one catalogue term.
 
 use std::process::ExitCode;
 use std::time::Instant;
@@ -7,7 +8,7 @@ use crate::device::{self, Gpu};
 use crate::CliError;
 use clap::Args;
 use refshade::catalogue::{self, CATALOGUE};
-use refshade::inputs::{plan_inputs, Plan};
+use refshade::inputs::{plan_inputs, HostilePolicy, Plan};
 use refshade::report::{cpu_report, ErrorReport, FunctionReport};
 use serde_json::{json, Value};
 
@@ -37,28 +38,104 @@ pub struct CheckArgs {
     /// Check only these functions (comma-separated names).
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
+    /// The hostile table: skip it, report its verdict without counting it, or fail on it.
+    #[arg(long, default_value = "report", value_parser = hostile_policy)]
+    pub hostile: HostilePolicy,
+    /// Your shader to check instead of the catalogue: .wgsl, or GLSL (.glsl, .frag, .vert, .comp).
+    #[arg(long, value_name = "FILE")]
+    pub shader: Option<std::path::PathBuf>,
+    /// The catalogue term your shader is checked against (its reference, domains and tolerance).
+    #[arg(long, value_name = "TERM")]
+    pub against: Option<String>,
+    /// The call, in the shader's language, over the term's argument names:
+    /// 'D_GGX(alpha, n_dot_h)'. Default: --function called with the term's arguments in order.
+    #[arg(long, value_name = "EXPR")]
+    pub call: Option<String>,
+    /// The function --call defaults to calling (default: TERM).
+    #[arg(long, value_name = "NAME")]
+    pub function: Option<String>,
+    /// The shader's language, where its extension does not say: wgsl or glsl.
+    #[arg(long, value_name = "LANG")]
+    pub lang: Option<String>,
+    /// The bound instead of the term's: ULP or ULP,ABS.
+    #[arg(long, value_name = "ULP[,ABS]")]
+    pub tolerance: Option<String>,
+    /// Narrow argument domains to what your renderer guarantees: alpha=0.002..1,f0=0.02..1.
+    #[arg(long, value_name = "ARG=LO..HI", value_delimiter = ',')]
+    pub domain: Vec<String>,
+}
+
+fn hostile_policy(word: &str) -> Result<HostilePolicy, String> {
+    HostilePolicy::from_name(word).ok_or_else(|| {
+        format!(
+            "expected one of {}, got '{word}'",
+            HostilePolicy::NAMES.join(", ")
+        )
+    })
+}
+
+impl CheckArgs {
+    /// The backend of `--backend`, if given.
+    pub fn backends(&self) -> Result<Option<device::Backends>, CliError> {
+        match self
+            .backend
+            .as_deref()
+            .map(|b| (b, device::parse_backend(b)))
+        {
+            None => Ok(None),
+            Some((_, Some(b))) => Ok(Some(b)),
+            Some((name, None)) => Err(CliError::Usage(format!(
+                "unknown backend '{name}'; expected one of vulkan, gl, metal, dx12"
+            ))),
+        }
+    }
+
+    /// The plan of `--count`, `--seed` and `--hostile`.
+    pub fn plan(&self, fragment: bool) -> Result<Plan, CliError> {
+        if self.count == 0 {
+            return Err(CliError::Usage("--count must be at least 1".into()));
+        }
+        Ok(Plan {
+            count: self.count,
+            seed: self.seed,
+            fragment,
+            hostile: self.hostile,
+        })
+    }
+
+    /// The seed, for the report.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// `--json`.
+    pub fn json(&self) -> bool {
+        self.json
+    }
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
-    let backends = match args
-        .backend
-        .as_deref()
-        .map(|b| (b, device::parse_backend(b)))
-    {
-        None => None,
-        Some((_, Some(b))) => Some(b),
-        Some((name, None)) => {
+    if args.shader.is_some() || args.against.is_some() {
+        return crate::shader::run(args);
+    }
+    for (given, flag) in [
+        (args.call.is_some(), "--call"),
+        (args.function.is_some(), "--function"),
+        (args.lang.is_some(), "--lang"),
+        (args.tolerance.is_some(), "--tolerance"),
+        (!args.domain.is_empty(), "--domain"),
+    ] {
+        if given {
             return Err(CliError::Usage(format!(
-                "unknown backend '{name}'; expected one of vulkan, gl, metal, dx12"
-            )))
+                "{flag} needs --shader FILE --against TERM"
+            )));
         }
-    };
+    }
+    let backends = args.backends()?;
     for name in &args.only {
         catalogue::find(name)?;
     }
-    if args.count == 0 {
-        return Err(CliError::Usage("--count must be at least 1".into()));
-    }
+    args.plan(false)?;
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
         Err(e) if args.require_gpu => return Err(CliError::NoAdapter(e.to_string())),
@@ -74,16 +151,11 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         .iter()
         .filter(|e| args.only.is_empty() || args.only.iter().any(|n| n == e.name))
     {
-        let plan = Plan {
-            count: args.count,
-            seed: args.seed,
-            fragment: args.fragment_all || FRAGMENT_DEFAULT.contains(&entry.name),
-            ..Plan::default()
-        };
+        let plan = args.plan(args.fragment_all || FRAGMENT_DEFAULT.contains(&entry.name))?;
         let report = match &device {
             Some(g) => g.check_entry(entry, &plan),
             None => {
-                let (batch, _) = plan_inputs(entry.args, &plan);
+                let batch = plan_inputs(entry.args, &plan).domain_and_edges();
                 let (reference, cpu) = refshade::measure::evaluate(entry, &batch);
                 Ok(cpu_report(entry, &batch, &reference, &cpu))
             }
@@ -110,15 +182,45 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     })
 }
 
-fn error_json(e: &ErrorReport) -> Value {
+/// One path's errors as JSON.
+pub fn error_json(e: &ErrorReport) -> Value {
     json!({
         "count": e.count,
         "max_abs": e.max_abs,
         "max_rel": e.max_rel,
         "max_ulp": e.max_ulp,
+        "p50_ulp": e.p50_ulp,
+        "p99_ulp": e.p99_ulp,
+        "p999_ulp": e.p999_ulp,
         "bit_identical": e.bit_identical,
         "worst_input": e.worst_input,
         "failures": e.failures,
+        "nonfinite": e.nonfinite,
+        "nonfinite_input": e.nonfinite_input,
+    })
+}
+
+/// One function's report as JSON: every path, every verdict, the rows a known defect left out.
+pub fn report_json(r: &FunctionReport) -> Value {
+    json!({
+        "name": r.name,
+        "count": r.count,
+        "tolerance": {"ulp": r.tolerance.ulp, "abs": r.tolerance.abs},
+        "cpu_tolerance": catalogue::find(&r.name).ok().map(|e| json!({"ulp": e.tolerance.ulp, "abs": e.tolerance.abs})),
+        "pass": r.pass,
+        "verdicts": r.verdicts().iter().map(|(v, pass, counts)| json!({"verdict": v.name(), "pass": pass, "counts": counts})).collect::<Vec<_>>(),
+        "gpu": r.gpu.as_ref().map(error_json),
+        "edges": r.edges.as_ref().map(error_json),
+        "literal": r.literal.as_ref().map(error_json),
+        "fragment": r.fragment.as_ref().map(error_json),
+        "cpu_f32": r.cpu_f32.as_ref().map(error_json),
+        "hostile": r.hostile.as_ref().map(|h| json!({"errors": error_json(&h.errors), "exempt_nonfinite_inputs": h.exempt, "exempt_vector_overflow": h.exempt_ill_conditioned, "counts": h.counts})),
+        "known_defects": r.defects.iter().map(|d| json!({
+            "name": d.name,
+            "rows_left_out": d.rows,
+            "explanation": catalogue::KNOWN_DEFECTS.iter().find(|k| k.name == d.name).map(|k| k.explanation),
+        })).collect::<Vec<_>>(),
+        "timing": {"build_s": r.timing.build_s, "run_s": r.timing.run_s, "reference_s": r.timing.reference_s},
     })
 }
 
@@ -133,24 +235,7 @@ fn to_json(
         let a = g.adapter();
         json!({"name": a.name, "backend": a.backend, "driver": a.driver})
     });
-    let mut functions: Vec<Value> = reports
-        .iter()
-        .map(|r| {
-            json!({
-                "name": r.name,
-                "count": r.count,
-                "tolerance": {"ulp": r.tolerance.ulp, "abs": r.tolerance.abs},
-                "cpu_tolerance": catalogue::find(&r.name).ok().map(|e| json!({"ulp": e.tolerance.ulp, "abs": e.tolerance.abs})),
-                "pass": r.pass,
-                "gpu": r.gpu.as_ref().map(error_json),
-                "literal": r.literal.as_ref().map(error_json),
-                "fragment": r.fragment.as_ref().map(error_json),
-                "cpu_f32": r.cpu_f32.as_ref().map(error_json),
-                "hostile_nonfinite": r.hostile_nonfinite,
-                "timing": {"build_s": r.timing.build_s, "run_s": r.timing.run_s},
-            })
-        })
-        .collect();
+    let mut functions: Vec<Value> = reports.iter().map(report_json).collect();
     functions.extend(
         errors
             .iter()
@@ -175,16 +260,18 @@ fn print_table(
     }
     println!("seed: {seed}");
     println!(
-        "{:<30} {:>8} {:>10} {:>10} {:>10} {:>9} {:>10} {:>10} {:>5}",
+        "{:<30} {:>8} {:>10} {:>8} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>8}  pass",
         "function",
         "inputs",
         "gpu ulp",
+        "p99",
         "gpu rel",
         "cpu ulp",
         "bit-same",
+        "edges",
         "literal",
         "fragment",
-        "pass"
+        "hostile",
     );
     let ulp = |e: &Option<ErrorReport>| {
         e.as_ref()
@@ -195,23 +282,41 @@ fn print_table(
             .gpu
             .as_ref()
             .map_or("-".to_string(), |e| format!("{:.2e}", e.max_rel));
+        let p99 = r
+            .gpu
+            .as_ref()
+            .map_or("-".to_string(), |e| format!("{:.2}", e.p99_ulp));
         let same = r
             .gpu
             .as_ref()
             .and_then(|e| e.bit_identical)
             .map_or("-".to_string(), |b| format!("{:.1}%", 100.0 * b));
+        let hostile = r.hostile.as_ref().map_or("-".to_string(), |h| {
+            format!("{} bad", h.errors.failures + h.errors.nonfinite)
+        });
         println!(
-            "{:<30} {:>8} {:>10} {:>10} {:>10} {:>9} {:>10} {:>10} {:>5}",
+            "{:<30} {:>8} {:>10} {:>8} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
             r.name,
             r.count,
             ulp(&r.gpu),
+            p99,
             gpu_rel,
             ulp(&r.cpu_f32),
             same,
+            ulp(&r.edges),
             ulp(&r.literal),
             ulp(&r.fragment),
-            if r.pass { "yes" } else { "NO" }
+            hostile,
+            pass_word(r),
         );
+    }
+    for r in reports {
+        for d in &r.defects {
+            println!(
+                "{}: {} rows left out, known defect {} (see `refshade check --json`)",
+                r.name, d.rows, d.name
+            );
+        }
     }
     for (name, e) in errors {
         println!("{name:<30} error: {e}");
@@ -220,4 +325,26 @@ fn print_table(
         "{} functions in {elapsed:.1} s",
         reports.len() + errors.len()
     );
+}
+
+/// `yes`, or `NO` with the verdicts that failed (a hostile verdict that does not count is
+/// named in brackets).
+pub fn pass_word(r: &FunctionReport) -> String {
+    let failed: Vec<String> = r
+        .verdicts()
+        .iter()
+        .filter(|(_, pass, _)| !pass)
+        .map(|(v, _, counts)| {
+            if *counts {
+                v.name().to_string()
+            } else {
+                format!("[{}]", v.name())
+            }
+        })
+        .collect();
+    match (r.pass, failed.is_empty()) {
+        (true, true) => "yes".into(),
+        (true, false) => format!("yes {}", failed.join(" ")),
+        (false, _) => format!("NO {}", failed.join(" ")),
+    }
 }

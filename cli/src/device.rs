@@ -3,10 +3,10 @@
 //! on the CPU in a build without wgpu.
 
 #[cfg(feature = "gpu")]
-pub use refshade::gpu::{parse_backend, Gpu};
+pub use refshade::gpu::{parse_backend, Backends, Gpu};
 
 #[cfg(not(feature = "gpu"))]
-pub use nogpu::{parse_backend, Gpu};
+pub use nogpu::{parse_backend, Backends, Gpu};
 
 #[cfg(not(feature = "gpu"))]
 mod nogpu {

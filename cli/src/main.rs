@@ -9,6 +9,7 @@ mod check;
 mod device;
 mod error;
 mod render;
+mod shader;
 mod words;
 
 use error::CliError;
@@ -40,10 +41,12 @@ enum Command {
         words: Vec<String>,
     },
     /// Run every catalogue function's WGSL twin on a GPU adapter and measure it, and the CPU
-    /// f32 evaluation, against the f64 reference.
+    /// f32 evaluation, against the f64 reference; or, with `--shader FILE --against TERM`,
+    /// your own WGSL or GLSL function against the catalogue's TERM.
     ///
-    /// Exit status 0 when every function passes, 1 when any fails, 3 when `--require-gpu` is
-    /// given and no adapter exists.
+    /// Exit status 0 when every verdict that counts passes, 1 when any fails, 2 for bad
+    /// options or shaders, 3 when a GPU is needed (`--require-gpu`, `--shader`) and no
+    /// adapter exists.
     Check(check::CheckArgs),
     /// Bake the split-sum DFG LUT (docs/SPEC.md's layout) to FILE: .csv, .exr (32-bit float
     /// channels R = scale, G = bias) or .png (16-bit RGB: R scale, G bias, B 0).

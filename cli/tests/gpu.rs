@@ -4,7 +4,7 @@
 use std::process::Command;
 
 use refshade::catalogue::{self, Entry, CATALOGUE};
-use refshade::gpu::{self, Custom, FunctionReport, Gpu, Plan, Signature};
+use refshade::gpu::{self, Custom, FunctionReport, Gpu, HostilePolicy, Plan, Signature};
 use refshade::wgsl::{self, Module};
 
 #[path = "../../examples/check_my_shader.rs"]
@@ -17,6 +17,7 @@ fn small_plan() -> Plan {
     Plan {
         count: 20_000,
         fragment: true,
+        hostile: HostilePolicy::Fail,
         ..Plan::default()
     }
 }
@@ -27,10 +28,11 @@ fn check_source(gpu: &Gpu, entry: &'static Entry, library: &str) -> FunctionRepo
         entry.eval_slices::<f64>(r, u).unwrap()[..entry.output.len()].to_vec()
     };
     let custom = Custom {
-        source: library,
+        source: library.into(),
         signature: Signature::of(entry),
-        reference: &reference,
+        reference: Box::new(reference),
         tolerance: entry.gpu_bound(),
+        term: Some(entry.name),
     };
     gpu.check_custom(&custom, &small_plan()).unwrap()
 }

@@ -143,6 +143,7 @@ macro_rules! catalogue_arg {
                 $domain
             },
             default: $default,
+            narrowed: None,
         }
     };
 }

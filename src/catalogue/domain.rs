@@ -156,7 +156,8 @@ impl Domain {
             Domain::SignedCosine => &[-1.0, 0.0, 0.5, 0.9, 1.0],
             Domain::Distance => &[0.0, 1e-3, 1.0, 10.0, 100.0],
             Domain::SampleIndex => &[0.0, 1.0, 4095.0],
-            Domain::SampleCount => &[1.0, 2.0, 4096.0],
+            // The default 1,024, non-powers of two, and past lavapipe's 65,535 loop iterations.
+            Domain::SampleCount => &[1.0, 2.0, 3.0, 100.0, 1000.0, 1024.0, 4096.0, 100_000.0],
             Domain::Choice(_) => &[0.0, 1.0],
         }
     }
@@ -221,6 +222,9 @@ pub struct Arg {
     /// For an argument given on the command line as `--name VALUE`, its default; `None`
     /// for a positional argument.
     pub default: Option<u32>,
+    /// A sub-interval of the domain's measured range that inputs are drawn from instead
+    /// (what a caller's renderer guarantees, say roughness ≥ 0.045); see [`Arg::narrow`].
+    pub narrowed: Option<(f64, f64)>,
 }
 
 impl Arg {
@@ -231,6 +235,7 @@ impl Arg {
             shape,
             domain,
             default: None,
+            narrowed: None,
         }
     }
 
@@ -241,6 +246,7 @@ impl Arg {
             shape: Shape::Uint,
             domain,
             default: Some(default),
+            narrowed: None,
         }
     }
 
@@ -248,4 +254,63 @@ impl Arg {
     pub fn is_option(&self) -> bool {
         self.default.is_some()
     }
+
+    /// The interval inputs are drawn from: the narrowed one, or the domain's measured range.
+    pub fn range(&self) -> (f64, f64) {
+        self.narrowed.unwrap_or(self.domain.range())
+    }
+
+    /// The in-domain edge cases inside [`Arg::range`], with its bounds when narrowed.
+    pub fn edges(&self) -> Vec<f64> {
+        match self.narrowed {
+            None => self.domain.edges().to_vec(),
+            Some((lo, hi)) => {
+                let mut e = vec![lo];
+                e.extend(self.domain.edges().iter().filter(|x| lo < **x && **x < hi));
+                e.push(hi);
+                e
+            }
+        }
+    }
+
+    /// This argument with inputs drawn from `[lo, hi]` only, which must lie inside the domain's
+    /// measured range (and be whole numbers for a `u32` argument).
+    pub fn narrow(self, lo: f64, hi: f64) -> Result<Arg, NarrowError> {
+        let (min, max) = self.domain.range();
+        let whole = self.shape != Shape::Uint || (lo.fract() == 0.0 && hi.fract() == 0.0);
+        if !(lo.is_finite() && hi.is_finite() && min <= lo && lo < hi && hi <= max && whole) {
+            return Err(NarrowError {
+                arg: self.name,
+                range: (min, max),
+                asked: (lo, hi),
+            });
+        }
+        Ok(Arg {
+            narrowed: Some((lo, hi)),
+            ..self
+        })
+    }
 }
+
+/// A narrowing outside an argument's domain, empty, or (for a `u32`) not whole numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NarrowError {
+    /// The argument.
+    pub arg: &'static str,
+    /// Its domain's measured range.
+    pub range: (f64, f64),
+    /// The interval asked for.
+    pub asked: (f64, f64),
+}
+
+impl core::fmt::Display for NarrowError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{}={}..{} does not narrow its domain: give lo < hi inside {}..{}",
+            self.arg, self.asked.0, self.asked.1, self.range.0, self.range.1
+        )
+    }
+}
+
+impl std::error::Error for NarrowError {}

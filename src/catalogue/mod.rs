@@ -13,11 +13,13 @@ use crate::real::Real;
 use crate::wgsl::Module;
 
 pub(crate) mod declare;
+mod defects;
 mod domain;
 mod present;
 
 pub use declare::{Reader, Slot};
-pub use domain::{Arg, Domain, Shape};
+pub use defects::{defects_for, KnownDefect, KNOWN_DEFECTS, LLVMPIPE_LOOP_LIMIT};
+pub use domain::{Arg, Domain, NarrowError, Shape};
 pub use present::{listing, markdown_table};
 
 /// An accuracy bound of an `f32` evaluation against the `f64` reference. A result passes

@@ -13,7 +13,7 @@ struct Params { count: u32, width: u32, _a: u32, _b: u32 }
 @group(0) @binding(1) var<storage, read> colors: array<vec4<f32>>;
 
 @vertex
-fn refshade_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {
+fn refshade_harness_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4<f32> {
     let p = vec2<f32>(f32((v << 1u) & 2u), f32(v & 2u));
     return vec4<f32>(p * 2.0 - 1.0, 0.0, 1.0);
 }
@@ -77,7 +77,9 @@ impl Gpu {
             what: "blend",
             message: e.to_string(),
         };
-        let pipeline = |blend| self.full_screen_pipeline("refshade blend", &module, format, blend);
+        let pipeline = |blend| {
+            self.full_screen_pipeline("refshade blend", &module, format, blend, "refshade_fs")
+        };
         let (opaque, over) = self
             .scoped(|| {
                 (
@@ -108,12 +110,12 @@ impl Gpu {
                             },
                         ],
                     });
-                    (p, bind)
+                    (p, [bind])
                 })
             })
             .map_err(error)?;
-        let draws: Vec<(&wgpu::RenderPipeline, &wgpu::BindGroup)> =
-            layers.iter().map(|(p, b)| (*p, b)).collect();
+        let draws: Vec<(&wgpu::RenderPipeline, &[wgpu::BindGroup])> =
+            layers.iter().map(|(p, b)| (*p, b.as_slice())).collect();
         let words = self.draw_and_read(format, BLEND_WIDTH, height, 8, &draws)?;
         let halves: &[u16] = bytemuck::cast_slice(&words);
         Ok(halves

@@ -1,86 +1,106 @@
 //! One function through every path of a plan, measured against its reference: a catalogue
-//! entry, or a user's WGSL function with a Rust reference.
+//! entry, or a user's WGSL function with a reference (the catalogue's or their own).
 
-use super::{Gpu, GpuError};
-use crate::catalogue::{Entry, Tolerance};
-use crate::inputs::{plan_inputs, Batch, Plan};
+use std::time::Instant;
+
+use super::{Custom, Gpu, GpuError};
+use crate::catalogue::{defects_for, Domain, Entry, Shape, Tolerance};
+use crate::inputs::{plan_inputs, Batch, HostilePolicy, Plan, Planned};
 use crate::measure::evaluate;
-use crate::report::{cpu_report, ErrorReport, FunctionReport};
+use crate::report::{cpu_report, DefectRows, ErrorReport, FunctionReport, HostileReport, Timing};
 use crate::wgsl;
 use crate::wrapper::Signature;
 
-/// A reference implementation: one row's flattened reals and integers in, the result's
-/// components out.
-pub type Reference = dyn Fn(&[f64], &[u32]) -> Vec<f64>;
-
-/// A user's WGSL function and the Rust reference it is checked against.
-pub struct Custom<'a> {
-    /// WGSL source that defines the function (and whatever it calls).
-    pub source: &'a str,
-    /// The function's name, arguments (with domains) and result type.
-    pub signature: Signature,
-    /// The reference: flattened reals and integers of one row in, the result's components
-    /// out (an `f64` implementation, for instance).
-    pub reference: &'a Reference,
-    /// The bound on the GPU's error against the reference.
-    pub tolerance: Tolerance,
+/// The `f64` reference of every batch of a plan, flattened.
+struct References {
+    domain: Vec<f64>,
+    edges: Vec<f64>,
+    hostile: Vec<f64>,
 }
 
 impl Gpu {
     /// Runs one catalogue entry through every path of `plan` and measures it.
     pub fn check_entry(&self, entry: &Entry, plan: &Plan) -> Result<FunctionReport, GpuError> {
-        let (batch, hostile) = plan_inputs(entry.args, plan);
+        let planned = plan_inputs(entry.args, plan);
         let library = wgsl::compose(&[entry.module]);
         let sig = Signature::of(entry);
-        let (reference, cpu) = evaluate(entry, &batch);
-        let mut report = cpu_report(entry, &batch, &reference, &cpu);
+        let start = Instant::now();
+        let both = planned.domain_and_edges();
+        let (reference, cpu) = evaluate(entry, &both);
+        let (hostile, _) = evaluate(entry, &planned.hostile);
+        let reference_s = start.elapsed().as_secs_f64();
+        let mut report = cpu_report(entry, &both, &reference, &cpu);
         report.tolerance = entry.gpu_bound();
+        report.count = planned.domain.len() + planned.edges.len();
+        let split = planned.domain.len() * entry.output.len();
+        let references = References {
+            domain: reference[..split].to_vec(),
+            edges: reference[split..].to_vec(),
+            hostile,
+        };
         self.measure_paths(
             &library,
             &sig,
-            &batch,
-            &hostile,
-            &reference,
-            Some(&cpu),
+            &planned,
+            &references,
+            Some(&cpu[..split]),
+            Some(entry.name),
             plan,
             &mut report,
         )?;
+        report.timing.reference_s = reference_s;
         Ok(report)
     }
 
-    /// Checks a user's WGSL function against their Rust reference, the same way.
+    /// Checks a user's WGSL function against its reference, the same way.
     pub fn check_custom(
         &self,
         custom: &Custom<'_>,
         plan: &Plan,
     ) -> Result<FunctionReport, GpuError> {
         let sig = &custom.signature;
-        let (batch, hostile) = plan_inputs(&sig.args, plan);
+        let planned = plan_inputs(&sig.args, plan);
         let os = sig.output.len();
-        let mut reference = Vec::with_capacity(batch.len() * os);
-        for i in 0..batch.len() {
-            let (r, u) = batch.row(i);
-            let mut v = (custom.reference)(r, u);
-            v.resize(os, f64::NAN);
-            reference.extend(v);
-        }
+        let start = Instant::now();
+        let reference_of = |batch: &Batch| -> Result<Vec<f64>, GpuError> {
+            let mut reference = Vec::with_capacity(batch.len() * os);
+            for i in 0..batch.len() {
+                let (r, u) = batch.row(i);
+                let v = (custom.reference)(r, u);
+                if v.len() != os {
+                    return Err(GpuError::ReferenceLength {
+                        function: sig.name.clone(),
+                        expected: os,
+                        got: v.len(),
+                    });
+                }
+                reference.extend(v);
+            }
+            Ok(reference)
+        };
+        let references = References {
+            domain: reference_of(&planned.domain)?,
+            edges: reference_of(&planned.edges)?,
+            hostile: reference_of(&planned.hostile)?,
+        };
+        let reference_s = start.elapsed().as_secs_f64();
         let mut report = FunctionReport {
-            name: sig.name.clone(),
-            count: batch.len(),
+            name: custom.term.map_or_else(|| sig.name.clone(), str::to_string),
+            count: planned.domain.len() + planned.edges.len(),
             tolerance: custom.tolerance,
-            pass: true,
             ..FunctionReport::default()
         };
         self.measure_paths(
-            custom.source,
+            &custom.source,
             sig,
-            &batch,
-            &hostile,
-            &reference,
+            &planned,
+            &references,
             None,
+            custom.term,
             plan,
             &mut report,
         )?;
+        report.timing.reference_s = reference_s;
         Ok(report)
     }
 
@@ -89,59 +109,163 @@ impl Gpu {
         &self,
         library: &str,
         sig: &Signature,
-        batch: &Batch,
-        hostile: &Batch,
-        reference: &[f64],
+        planned: &Planned,
+        references: &References,
         cpu: Option<&[f32]>,
+        term: Option<&str>,
         plan: &Plan,
         report: &mut FunctionReport,
     ) -> Result<(), GpuError> {
         let os = sig.output.len();
-        let all: Vec<usize> = (0..batch.len()).collect();
         // GPUs flush subnormals to zero: a subnormal reference admits an error of the
         // smallest normal f32.
         let tolerance = Tolerance::new(
             report.tolerance.ulp,
             report.tolerance.abs.max(f32::MIN_POSITIVE as f64),
         );
-        let (values, timing) = self.run_compute(library, sig, batch)?;
-        let gpu = ErrorReport::measure(batch, &all, os, &values, reference, cpu, &tolerance);
-        let (rows, literal_values) = self.run_literal(library, sig, batch)?;
-        let literal = ErrorReport::measure(
-            batch,
-            &rows,
-            os,
-            &literal_values,
-            reference,
-            None,
-            &tolerance,
+        // Rows a known defect of this adapter makes wrong are left out, by name.
+        let defects = term.map_or_else(Vec::new, |t| defects_for(&self.adapter().name, t));
+        let mut left_out = vec![0usize; defects.len()];
+        let mut keep = |batch: &Batch| -> Vec<usize> {
+            (0..batch.len())
+                .filter(|&i| {
+                    let (r, u) = batch.row(i);
+                    match defects.iter().position(|d| (d.affects)(r, u)) {
+                        Some(k) => {
+                            left_out[k] += 1;
+                            false
+                        }
+                        None => true,
+                    }
+                })
+                .collect()
+        };
+        let (domain_rows, edge_rows) = (keep(&planned.domain), keep(&planned.edges));
+        let pick = |values: &[f32], rows: &[usize]| -> Vec<f32> {
+            rows.iter()
+                .flat_map(|&i| values[i * os..(i + 1) * os].iter().copied())
+                .collect()
+        };
+        let measure = |batch: &Batch, rows: &[usize], values: &[f32], reference: &[f64]| {
+            ErrorReport::measure(batch, rows, os, values, reference, None, &tolerance)
+        };
+
+        let (values, timing) = self.run_compute(library, sig, &planned.domain)?;
+        let mut gpu = measure(
+            &planned.domain,
+            &domain_rows,
+            &pick(&values, &domain_rows),
+            &references.domain,
+        );
+        if let Some(cpu) = cpu {
+            let same = domain_rows
+                .iter()
+                .filter(|&&i| {
+                    let (a, b) = (&values[i * os..(i + 1) * os], &cpu[i * os..(i + 1) * os]);
+                    a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+                })
+                .count();
+            gpu.bit_identical =
+                (!domain_rows.is_empty()).then(|| same as f64 / domain_rows.len() as f64);
+        }
+        let (edge_values, _) = self.run_compute(library, sig, &planned.edges)?;
+        let edges = measure(
+            &planned.edges,
+            &edge_rows,
+            &pick(&edge_values, &edge_rows),
+            &references.edges,
+        );
+        let (literal_rows, literal_values) = self.run_literal(library, sig, &planned.domain)?;
+        let literal_kept: Vec<usize> = literal_rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| domain_rows.binary_search(r).is_ok())
+            .map(|(k, _)| k)
+            .collect();
+        let literal = measure(
+            &planned.domain,
+            &literal_kept
+                .iter()
+                .map(|&k| literal_rows[k])
+                .collect::<Vec<_>>(),
+            &pick(&literal_values, &literal_kept),
+            &references.domain,
         );
         let fragment = if plan.fragment {
-            let values = self.run_fragment(library, sig, batch)?;
-            Some(ErrorReport::measure(
-                batch, &all, os, &values, reference, None, &tolerance,
+            let values = self.run_fragment(library, sig, &planned.domain)?;
+            Some(measure(
+                &planned.domain,
+                &domain_rows,
+                &pick(&values, &domain_rows),
+                &references.domain,
             ))
         } else {
             None
         };
-        let (hostile_values, _) = self.run_compute(library, sig, hostile)?;
-        report.hostile_nonfinite = (0..hostile.len())
-            .filter(|&i| {
-                let (r, _) = hostile.row(i);
-                r.iter().all(|x| (*x as f32).is_finite())
-                    && hostile_values[i * os..(i + 1) * os]
-                        .iter()
-                        .any(|v| !v.is_finite())
+        report.hostile = if plan.hostile == HostilePolicy::Skip {
+            None
+        } else {
+            let hostile = &planned.hostile;
+            let (values, _) = self.run_compute(library, sig, hostile)?;
+            let mut finite = Vec::new();
+            let (mut exempt, mut exempt_ill_conditioned) = (0, 0);
+            for i in 0..hostile.len() {
+                let (r, u) = hostile.row(i);
+                if !r.iter().all(|x| (*x as f32).is_finite()) {
+                    exempt += 1;
+                } else if ill_conditioned(sig, r) {
+                    exempt_ill_conditioned += 1;
+                } else if defects.iter().any(|d| (d.affects)(r, u)) {
+                    continue;
+                } else {
+                    finite.push(i);
+                }
+            }
+            Some(HostileReport {
+                errors: measure(
+                    hostile,
+                    &finite,
+                    &pick(&values, &finite),
+                    &references.hostile,
+                ),
+                exempt,
+                exempt_ill_conditioned,
+                counts: plan.hostile == HostilePolicy::Fail,
             })
-            .count();
-        report.pass &= gpu.pass()
-            && literal.pass()
-            && fragment.as_ref().is_none_or(|f| f.pass())
-            && report.hostile_nonfinite == 0;
+        };
+        report.defects = defects
+            .iter()
+            .zip(left_out)
+            .filter(|(_, n)| *n > 0)
+            .map(|(d, rows)| DefectRows { name: d.name, rows })
+            .collect();
         report.gpu = Some(gpu);
+        report.edges = Some(edges);
         report.literal = Some(literal);
         report.fragment = fragment;
-        report.timing = timing;
+        report.timing = Timing {
+            reference_s: report.timing.reference_s,
+            ..timing
+        };
+        report.settle();
         Ok(())
     }
+}
+
+/// Whether a hostile row is ill-conditioned in `f32` ([`HostileReport::exempt_ill_conditioned`]):
+/// a vector argument whose squared length passes `f32::MAX`, or a unit-square point past
+/// its measured range.
+fn ill_conditioned(sig: &Signature, reals: &[f64]) -> bool {
+    let mut at = 0;
+    for a in sig.args.iter().filter(|a| a.shape != Shape::Uint) {
+        let v = &reals[at..at + a.shape.len()];
+        at += v.len();
+        let squared: f64 = v.iter().map(|x| x * x).sum();
+        let past_unit_square =
+            a.domain == Domain::UnitInterval && v.iter().any(|x| *x > a.domain.range().1);
+        if (v.len() > 1 && squared > f64::from(f32::MAX)) || past_unit_square {
+            return true;
+        }
+    }
+    false
 }

@@ -51,7 +51,7 @@ impl Gpu {
         function: &str,
         source: &str,
     ) -> Result<wgpu::ComputePipeline, GpuError> {
-        self.compute_pipeline_at(function, source, "refshade_main")
+        self.compute_pipeline_at(function, source, "refshade_harness_main")
     }
 
     pub(super) fn compute_pipeline_at(

@@ -9,17 +9,24 @@
 
 use core::fmt;
 
-pub use crate::inputs::{plan_inputs, Plan};
-pub use crate::report::{cpu_report, AdapterReport, ErrorReport, FunctionReport, Timing};
+pub use crate::inputs::{plan_inputs, HostilePolicy, Plan, Planned};
+pub use crate::report::{
+    cpu_report, AdapterReport, DefectRows, ErrorReport, FunctionReport, HostileReport, Timing,
+    Verdict,
+};
 pub use crate::wrapper::{
     compute_wrapper, fragment_wrapper, literal_wrapper, Signature, FULL_SCREEN_VERTEX,
+    HARNESS_PREFIX,
 };
-pub use check::{Custom, Reference};
+pub use custom::{Against, Custom, Language, Reference, ShaderError, PROBE};
+/// naga's shader stages, for [`Language::Glsl`].
+pub use naga::ShaderStage;
 /// wgpu's set of backends, re-exported so that a caller can name one without depending on wgpu.
 pub use wgpu::Backends;
 
 mod blend;
 mod check;
+mod custom;
 mod device;
 mod layout;
 mod render;
@@ -81,6 +88,15 @@ pub enum GpuError {
     },
     /// The results could not be read back from the device.
     ReadBack(String),
+    /// A reference returned another number of components than the function's result has.
+    ReferenceLength {
+        /// The function under test.
+        function: String,
+        /// Components of its result.
+        expected: usize,
+        /// Components the reference returned.
+        got: usize,
+    },
     /// A thread panicked while it held the cached render pipeline.
     Poisoned,
 }
@@ -111,6 +127,15 @@ impl fmt::Display for GpuError {
             GpuError::Render(e) => write!(f, "{e}"),
             GpuError::Pass { what, message } => write!(f, "{what}: {message}"),
             GpuError::ReadBack(m) => write!(f, "read-back: {m}"),
+            GpuError::ReferenceLength {
+                function,
+                expected,
+                got,
+            } => write!(
+                f,
+                "the reference of {function} returned {got} value(s) for a row; its result has \
+                 {expected} component(s)"
+            ),
             GpuError::Poisoned => f.write_str("the cached render pipeline's lock is poisoned"),
         }
     }

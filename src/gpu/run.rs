@@ -34,7 +34,7 @@ impl Gpu {
             let params = self.params(rows as u32, 0);
             let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: None,
-                layout: &pipeline.get_bind_group_layout(0),
+                layout: &pipeline.get_bind_group_layout(sig.group),
                 entries: &Self::bind_entries(
                     &params,
                     reals.as_ref(),
@@ -42,11 +42,15 @@ impl Gpu {
                     Some(&output),
                 ),
             });
+            let empty = self.empty_groups(|g| pipeline.get_bind_group_layout(g), sig.group);
             let mut encoder = self.device.create_command_encoder(&Default::default());
             {
                 let mut pass = encoder.begin_compute_pass(&Default::default());
                 pass.set_pipeline(&pipeline);
-                pass.set_bind_group(0, &bind, &[]);
+                for (g, e) in empty.iter().enumerate() {
+                    pass.set_bind_group(g as u32, e, &[]);
+                }
+                pass.set_bind_group(sig.group, &bind, &[]);
                 pass.dispatch_workgroups(rows.div_ceil(64) as u32, 1, 1);
             }
             encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
@@ -57,6 +61,7 @@ impl Gpu {
             Timing {
                 build_s,
                 run_s: start.elapsed().as_secs_f64(),
+                reference_s: 0.0,
             },
         ))
     }
@@ -70,8 +75,34 @@ impl Gpu {
         Ok(())
     }
 
+    /// Runs a known defect's reproducer ([`crate::catalogue::KnownDefect::reproducer`]): one
+    /// invocation of its `main`, returning `out[0]` (what this adapter computes) and `out[1]`
+    /// (what WGSL says it must).
+    pub fn run_reproducer(&self, source: &str) -> Result<[f32; 2], GpuError> {
+        let pipeline = self.compute_pipeline_at("reproducer", source, "main")?;
+        let (output, staging) = self.output_buffers(8);
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: output.as_entire_binding(),
+            }],
+        });
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            pass.set_pipeline(&pipeline);
+            pass.set_bind_group(0, &bind, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, 8);
+        let v = self.read_back(encoder, &staging)?;
+        Ok([v[0], v[1]])
+    }
+
     /// Runs the literal wrapper on the finite rows of `batch` (at most 64 of them, to keep the
-    /// shader small); returns the rows kept and their results.
+    /// shader small), one invocation per row; returns the rows kept and their results.
     pub fn run_literal(
         &self,
         library: &str,
@@ -100,18 +131,22 @@ impl Gpu {
         let (output, staging) = self.output_buffers(size);
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
-            layout: &pipeline.get_bind_group_layout(0),
+            layout: &pipeline.get_bind_group_layout(sig.group),
             entries: &[wgpu::BindGroupEntry {
                 binding: 3,
                 resource: output.as_entire_binding(),
             }],
         });
+        let empty = self.empty_groups(|g| pipeline.get_bind_group_layout(g), sig.group);
         let mut encoder = self.device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             pass.set_pipeline(&pipeline);
-            pass.set_bind_group(0, &bind, &[]);
-            pass.dispatch_workgroups(1, 1, 1);
+            for (g, e) in empty.iter().enumerate() {
+                pass.set_bind_group(g as u32, e, &[]);
+            }
+            pass.set_bind_group(sig.group, &bind, &[]);
+            pass.dispatch_workgroups(kept.len() as u32, 1, 1);
         }
         encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
         let values = self.read_back(encoder, &staging)?;
@@ -131,7 +166,9 @@ impl Gpu {
         let module = self.module(&sig.name, &fragment_wrapper(library, sig))?;
         let format = wgpu::TextureFormat::Rgba32Float;
         let pipeline = self
-            .scoped(|| self.full_screen_pipeline(&sig.name, &module, format, None))
+            .scoped(|| {
+                self.full_screen_pipeline(&sig.name, &module, format, None, "refshade_harness_fs")
+            })
             .map_err(|e| GpuError::shader(&sig.name, e))?;
         let os = sig.output.len();
         let mut out = Vec::with_capacity(batch.len() * os);
@@ -142,11 +179,18 @@ impl Gpu {
             let params = self.params(rows as u32, FRAGMENT_WIDTH);
             let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: None,
-                layout: &pipeline.get_bind_group_layout(0),
+                layout: &pipeline.get_bind_group_layout(sig.group),
                 entries: &Self::bind_entries(&params, reals.as_ref(), uints.as_ref(), None),
             });
-            let texels =
-                self.draw_and_read(format, FRAGMENT_WIDTH, height, 16, &[(&pipeline, &bind)])?;
+            let mut groups = self.empty_groups(|g| pipeline.get_bind_group_layout(g), sig.group);
+            groups.push(bind);
+            let texels = self.draw_and_read(
+                format,
+                FRAGMENT_WIDTH,
+                height,
+                16,
+                &[(&pipeline, groups.as_slice())],
+            )?;
             for i in 0..rows {
                 out.extend_from_slice(&texels[i * 4..i * 4 + os]);
             }
@@ -154,14 +198,15 @@ impl Gpu {
         Ok(out)
     }
 
-    /// A pipeline that draws `module`'s full-screen triangle (`refshade_vs`) with its
-    /// `refshade_fs` into one target of `format`, blended by `blend`.
+    /// A pipeline that draws `module`'s full-screen triangle (`refshade_harness_vs`) with its
+    /// fragment entry point `fs` into one target of `format`, blended by `blend`.
     pub(super) fn full_screen_pipeline(
         &self,
         label: &str,
         module: &wgpu::ShaderModule,
         format: wgpu::TextureFormat,
         blend: Option<wgpu::BlendState>,
+        fs: &str,
     ) -> wgpu::RenderPipeline {
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -169,7 +214,7 @@ impl Gpu {
                 layout: None,
                 vertex: wgpu::VertexState {
                     module,
-                    entry_point: Some("refshade_vs"),
+                    entry_point: Some("refshade_harness_vs"),
                     compilation_options: Default::default(),
                     buffers: &[],
                 },
@@ -178,7 +223,7 @@ impl Gpu {
                 multisample: Default::default(),
                 fragment: Some(wgpu::FragmentState {
                     module,
-                    entry_point: Some("refshade_fs"),
+                    entry_point: Some(fs),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
@@ -194,7 +239,7 @@ impl Gpu {
     /// Runs your fragment shader over a `width` × `height` `Rgba32Float` target and returns
     /// its pixels, row-major from the top: `source` (your WGSL, with any library modules it
     /// calls prepended) must define `refshade_fs(@builtin(position) frag: vec4<f32>) ->
-    /// @location(0) vec4<f32>` and no bindings; the full-screen vertex stage `refshade_vs`
+    /// @location(0) vec4<f32>` and no bindings; the full-screen vertex stage `refshade_harness_vs`
     /// ([`FULL_SCREEN_VERTEX`]) is added. For what only a fragment stage can do, such as
     /// `dpdx`/`dpdy` (`fragment_perturb_normal`). Width and height are at most 4096.
     pub fn run_fragment_shader(
@@ -213,7 +258,13 @@ impl Gpu {
         let format = wgpu::TextureFormat::Rgba32Float;
         let (pipeline, bind) = self
             .scoped(|| {
-                let pipeline = self.full_screen_pipeline("fragment shader", &module, format, None);
+                let pipeline = self.full_screen_pipeline(
+                    "fragment shader",
+                    &module,
+                    format,
+                    None,
+                    "refshade_fs",
+                );
                 let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: None,
                     layout: &pipeline.get_bind_group_layout(0),
@@ -222,14 +273,38 @@ impl Gpu {
                 (pipeline, bind)
             })
             .map_err(|e| GpuError::shader("refshade_fs", e))?;
-        let texels = self.draw_and_read(format, width, height, 16, &[(&pipeline, &bind)])?;
+        let texels = self.draw_and_read(
+            format,
+            width,
+            height,
+            16,
+            &[(&pipeline, std::slice::from_ref(&bind))],
+        )?;
         Ok(texels
             .chunks_exact(4)
             .map(|t| [t[0], t[1], t[2], t[3]])
             .collect())
     }
 
-    /// Draws a full-screen triangle per (pipeline, bind group), in order and in one pass, into
+    /// Empty bind groups for the groups below `group`, which an automatic layout holds
+    /// empty when the harness's bindings sit above a user's unused groups.
+    pub(super) fn empty_groups(
+        &self,
+        layout: impl Fn(u32) -> wgpu::BindGroupLayout,
+        group: u32,
+    ) -> Vec<wgpu::BindGroup> {
+        (0..group)
+            .map(|g| {
+                self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: None,
+                    layout: &layout(g),
+                    entries: &[],
+                })
+            })
+            .collect()
+    }
+
+    /// Draws a full-screen triangle per (pipeline, bind groups 0, 1, …), in order and in one pass, into
     /// a fresh `width` × `height` target of `format` cleared to black (so a later draw blends
     /// over an earlier one), and reads the target back as 32-bit words, rows packed.
     pub(super) fn draw_and_read(
@@ -238,7 +313,7 @@ impl Gpu {
         width: u32,
         height: u32,
         bytes_per_texel: u32,
-        draws: &[(&wgpu::RenderPipeline, &wgpu::BindGroup)],
+        draws: &[(&wgpu::RenderPipeline, &[wgpu::BindGroup])],
     ) -> Result<Vec<f32>, GpuError> {
         let extent = wgpu::Extent3d {
             width,
@@ -277,9 +352,11 @@ impl Gpu {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            for (pipeline, bind) in draws {
+            for (pipeline, groups) in draws {
                 pass.set_pipeline(pipeline);
-                pass.set_bind_group(0, *bind, &[]);
+                for (g, bind) in groups.iter().enumerate() {
+                    pass.set_bind_group(g as u32, bind, &[]);
+                }
                 pass.draw(0..3, 0..1);
             }
         }

@@ -1,0 +1,277 @@
+//! `refshade check --shader FILE --against TERM`: a user's WGSL or GLSL function against a
+//! catalogue term, with every verdict reported apart.
+
+use std::process::ExitCode;
+
+use crate::check::CheckArgs;
+use crate::CliError;
+
+/// The largest shader file read.
+const MAX_SHADER_BYTES: u64 = 16 << 20;
+
+/// `--tolerance ULP[,ABS]`.
+fn tolerance(word: &str) -> Result<refshade::catalogue::Tolerance, CliError> {
+    let bad = || {
+        CliError::Usage(format!(
+            "--tolerance: expected ULP or ULP,ABS (non-negative numbers), got '{word}'"
+        ))
+    };
+    let mut parts = word.split(',');
+    let number = |p: Option<&str>| -> Result<Option<f64>, CliError> {
+        p.map(|p| {
+            p.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or_else(bad)
+        })
+        .transpose()
+    };
+    let ulp = number(parts.next())?.ok_or_else(bad)?;
+    let abs = number(parts.next())?.unwrap_or(0.0);
+    if parts.next().is_some() {
+        return Err(bad());
+    }
+    Ok(refshade::catalogue::Tolerance::new(ulp, abs))
+}
+
+/// `--domain ARG=LO..HI`.
+fn narrowing(word: &str) -> Result<(String, f64, f64), CliError> {
+    let bad = || {
+        CliError::Usage(format!(
+            "--domain: expected ARG=LO..HI (alpha=0.002..1), got '{word}'"
+        ))
+    };
+    let (arg, range) = word.split_once('=').ok_or_else(bad)?;
+    let (lo, hi) = range.split_once("..").ok_or_else(bad)?;
+    let lo: f64 = lo.trim().parse().map_err(|_| bad())?;
+    let hi: f64 = hi.trim().parse().map_err(|_| bad())?;
+    Ok((arg.trim().to_string(), lo, hi))
+}
+
+#[cfg(not(feature = "gpu"))]
+pub fn run(_: &CheckArgs) -> Result<ExitCode, CliError> {
+    Err(CliError::NoAdapter(
+        "--shader needs a GPU: this refshade was built without its `gpu` feature".into(),
+    ))
+}
+
+#[cfg(feature = "gpu")]
+pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
+    use refshade::catalogue;
+    use refshade::gpu::{Custom, Gpu, Language, ShaderStage};
+    use std::io::Read;
+
+    let (Some(path), Some(term)) = (&args.shader, &args.against) else {
+        return Err(CliError::Usage(
+            "--shader FILE and --against TERM go together (TERM: a name of `refshade list`)".into(),
+        ));
+    };
+    let entry = catalogue::find(term)?;
+    let backends = args.backends()?;
+    let plan = args.plan(false)?;
+    let shown = path.display().to_string();
+    let language = match args.lang.as_deref() {
+        Some("wgsl") => Language::Wgsl,
+        Some("glsl") => match Language::of_path(&shown) {
+            Some(l @ Language::Glsl(_)) => l,
+            _ => Language::Glsl(ShaderStage::Fragment),
+        },
+        Some(other) => {
+            return Err(CliError::Usage(format!(
+                "--lang: expected wgsl or glsl, got '{other}'"
+            )))
+        }
+        None => Language::of_path(&shown).ok_or_else(|| {
+            CliError::Usage(format!(
+                "{shown}: cannot tell the language from the extension; name it with --lang wgsl or --lang glsl"
+            ))
+        })?,
+    };
+    let tolerance = args.tolerance.as_deref().map(tolerance).transpose()?;
+    let narrowed = args
+        .domain
+        .iter()
+        .map(|w| narrowing(w))
+        .collect::<Result<Vec<_>, _>>()?;
+    let file = std::fs::File::open(path)
+        .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
+    if !file.metadata().is_ok_and(|m| m.is_file()) {
+        return Err(CliError::Usage(format!("{shown} is not a regular file")));
+    }
+    let mut source = String::new();
+    file.take(MAX_SHADER_BYTES + 1)
+        .read_to_string(&mut source)
+        .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
+    if source.len() as u64 > MAX_SHADER_BYTES {
+        return Err(CliError::Usage(format!(
+            "{shown} is larger than {} MiB",
+            MAX_SHADER_BYTES >> 20
+        )));
+    }
+    let mut against = Custom::against(entry, &source).language(language);
+    if let Some(f) = &args.function {
+        against = against.function(f);
+    }
+    if let Some(c) = &args.call {
+        against = against.call(c);
+    }
+    if let Some(t) = tolerance {
+        against = against.tolerance(t);
+    }
+    for (arg, lo, hi) in &narrowed {
+        against = against.narrow(arg, *lo, *hi);
+    }
+    let custom = against
+        .build()
+        .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+    let gpu = Gpu::new(backends).map_err(|e| CliError::NoAdapter(e.to_string()))?;
+    let started = std::time::Instant::now();
+    let report = gpu
+        .check_custom(&custom, &plan)
+        .map_err(|e| CliError::Gpu(e.to_string()))?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let call = args.call.clone().unwrap_or_else(|| {
+        let names: Vec<&str> = entry.args.iter().map(|a| a.name).collect();
+        format!(
+            "{}({})",
+            args.function.as_deref().unwrap_or(entry.name),
+            names.join(", ")
+        )
+    });
+    if args.json() {
+        let mut v = crate::check::report_json(&report);
+        let a = gpu.adapter();
+        v["adapter"] =
+            serde_json::json!({"name": a.name, "backend": a.backend, "driver": a.driver});
+        v["shader"] = serde_json::json!(shown);
+        v["call"] = serde_json::json!(call);
+        v["seed"] = serde_json::json!(args.seed());
+        v["seconds"] = serde_json::json!(elapsed);
+        println!("{v}");
+    } else {
+        print_verdicts(&gpu, &shown, &call, args.seed(), &report, elapsed);
+    }
+    Ok(if report.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// An error in ULPs, in a column: fixed below a million, then in exponent form.
+#[cfg(feature = "gpu")]
+fn ulps(x: f64) -> String {
+    if x < 1e6 {
+        format!("{x:.2}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+#[cfg(feature = "gpu")]
+fn print_verdicts(
+    gpu: &refshade::gpu::Gpu,
+    shown: &str,
+    call: &str,
+    seed: u64,
+    r: &refshade::report::FunctionReport,
+    elapsed: f64,
+) {
+    use refshade::report::{ErrorReport, Verdict};
+    let a = gpu.adapter();
+    println!("adapter: {} ({}, {})", a.name, a.backend, a.driver);
+    println!("shader: {shown}, checked against {} as {call}", r.name);
+    println!(
+        "tolerance: {} ulp or {:e} absolute; seed: {seed}",
+        r.tolerance.ulp, r.tolerance.abs
+    );
+    println!(
+        "{:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>10}  {:<6} worst input",
+        "verdict",
+        "rows",
+        "max ulp",
+        "p50",
+        "p99",
+        "p99.9",
+        "max rel",
+        "outside",
+        "non-finite",
+        "pass"
+    );
+    let row = |name: &str, e: &ErrorReport, pass: bool, counts: bool| {
+        let word = match (pass, counts) {
+            (true, _) => "yes",
+            (false, true) => "NO",
+            (false, false) => "no*",
+        };
+        let worst = if !e.worst_input.is_empty() {
+            format!("{:?}", e.worst_input)
+        } else {
+            "-".into()
+        };
+        println!(
+            "{name:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10.2e} {:>8} {:>10}  {word:<6} {worst}",
+            e.count,
+            ulps(e.max_ulp),
+            ulps(e.p50_ulp),
+            ulps(e.p99_ulp),
+            ulps(e.p999_ulp),
+            e.max_rel,
+            e.failures,
+            e.nonfinite
+        );
+        if e.nonfinite > 0 {
+            println!(
+                "{:<10} first non-finite result at {:?}",
+                "", e.nonfinite_input
+            );
+        }
+    };
+    for (verdict, pass, counts) in r.verdicts() {
+        let e = match verdict {
+            Verdict::Accuracy | Verdict::Finite => r.gpu.as_ref(),
+            Verdict::Edges => r.edges.as_ref(),
+            Verdict::Literal => r.literal.as_ref(),
+            Verdict::Fragment => r.fragment.as_ref(),
+            Verdict::Hostile => r.hostile.as_ref().map(|h| &h.errors),
+            Verdict::CpuF32 => r.cpu_f32.as_ref(),
+        };
+        let Some(e) = e else { continue };
+        match verdict {
+            Verdict::Finite => println!(
+                "{:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>10}  {:<6}",
+                "finite",
+                e.count + r.edges.as_ref().map_or(0, |x| x.count),
+                "-",
+                "-",
+                "-",
+                "-",
+                "-",
+                "-",
+                e.nonfinite + r.edges.as_ref().map_or(0, |x| x.nonfinite),
+                if pass { "yes" } else { "NO" }
+            ),
+            _ => row(verdict.name(), e, pass, counts),
+        }
+    }
+    if let Some(h) = &r.hostile {
+        println!(
+            "hostile: not compared, {} rows with a NaN or infinite input (WGSL owes them no result) and {} ill-conditioned in f32 whatever the code{}",
+            h.exempt,
+            h.exempt_ill_conditioned,
+            if h.counts { "" } else { "; no* = fails, not counted (--hostile=fail counts it)" }
+        );
+    }
+    for d in &r.defects {
+        println!("known defect {}: {} rows left out", d.name, d.rows);
+    }
+    println!(
+        "{}: {} in {elapsed:.1} s (shader build {:.2} s, GPU {:.2} s, reference {:.2} s)",
+        r.name,
+        if r.pass { "pass" } else { "FAIL" },
+        r.timing.build_s,
+        r.timing.run_s,
+        r.timing.reference_s
+    );
+}

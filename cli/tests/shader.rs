@@ -1,0 +1,342 @@
+//! `refshade check --shader FILE --against TERM` through the binary, with shading functions
+//! written in the style of public engines (tests/shaders/): each verdict fails where the
+//! function is wrong and only there, and bad calls exit 2 with one line.
+
+use std::process::{Command, Output};
+
+mod support;
+use support::adapter;
+
+fn check(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_refshade"))
+        .arg("check")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The JSON report of a check that ran, with its exit status.
+fn report(args: &[&str]) -> (serde_json::Value, Option<i32>) {
+    let mut all = vec!["--json", "--count", "100000"];
+    all.extend_from_slice(args);
+    let out = check(&all);
+    let json = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "{e}: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    (json, out.status.code())
+}
+
+/// The verdicts that failed.
+fn failed(json: &serde_json::Value) -> Vec<String> {
+    json["verdicts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|v| v["pass"] == false)
+        .map(|v| v["verdict"].as_str().unwrap().to_string())
+        .collect()
+}
+
+const SHADERS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../tests/shaders/");
+
+fn shader(name: &str) -> String {
+    format!("{SHADERS}{name}")
+}
+
+#[test]
+fn the_unfactored_ggx_fails_accuracy_with_its_real_error() {
+    if adapter().is_none() {
+        return;
+    }
+    let narrowed = [
+        "--call",
+        "D_GGX(alpha, n_dot_h)",
+        "--domain",
+        "alpha=0.002..1",
+    ];
+    let (factored, code) = report(
+        &[
+            &[
+                "--shader",
+                &shader("ggx_factored.wgsl"),
+                "--against",
+                "d_ggx",
+            ],
+            &narrowed[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(code, Some(0), "{factored}");
+    assert!(factored["gpu"]["max_ulp"].as_f64().unwrap() <= 8.0);
+    let (unfactored, code) = report(
+        &[
+            &[
+                "--shader",
+                &shader("ggx_unfactored.wgsl"),
+                "--against",
+                "d_ggx",
+            ],
+            &narrowed[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(code, Some(1));
+    assert_eq!(failed(&unfactored)[0], "accuracy", "{unfactored}");
+    // The error is finite and large: the cancellation near the peak, not a NaN on an edge.
+    let gpu = &unfactored["gpu"];
+    assert!(gpu["max_ulp"].as_f64().unwrap() > 100.0, "{gpu}");
+    assert!(gpu["max_ulp"].as_f64().unwrap().is_finite());
+    assert_eq!(gpu["nonfinite"], 0);
+    assert!(gpu["p50_ulp"].as_f64().unwrap() < 2.0, "{gpu}");
+    let worst = gpu["worst_input"].as_array().unwrap();
+    assert!(
+        worst[0].as_f64().unwrap() > 0.99,
+        "near the peak: {worst:?}"
+    );
+}
+
+#[test]
+fn an_unclamped_pow_schlick_fails_only_its_hostile_verdict() {
+    if adapter().is_none() {
+        return;
+    }
+    let args = [
+        "--shader",
+        &shader("schlick_pow.wgsl"),
+        "--against",
+        "fresnel_schlick",
+        "--function",
+        "F_Schlick",
+    ];
+    let (json, code) = report(&args);
+    assert_eq!(failed(&json), ["hostile"], "{json}");
+    assert_eq!(
+        code,
+        Some(0),
+        "the hostile verdict does not count by default"
+    );
+    let counted = [&args[..], &["--hostile", "fail"]].concat();
+    let (json, code) = report(&counted);
+    assert_eq!(failed(&json), ["hostile"]);
+    assert_eq!(code, Some(1), "--hostile=fail counts it");
+    let skipped = [&args[..], &["--hostile", "skip"]].concat();
+    let (json, code) = report(&skipped);
+    assert!(json["hostile"].is_null());
+    assert_eq!(code, Some(0));
+}
+
+#[test]
+fn a_glsl_smith_visibility_with_its_own_guard_is_checked() {
+    if adapter().is_none() {
+        return;
+    }
+    let args = [
+        "--shader",
+        &shader("smith_correlated.frag"),
+        "--against",
+        "v_smith_ggx_correlated",
+        "--call",
+        "V_GGX(n_dot_l, n_dot_v, alpha)",
+    ];
+    // At the horizon the guard returns 0 where the catalogue clamps the cosines to a floor.
+    let (json, code) = report(&args);
+    assert_eq!(code, Some(1));
+    assert!(failed(&json).contains(&"edges".to_string()), "{json}");
+    // Inside what a renderer guarantees, it is accurate.
+    let narrowed = [
+        &args[..],
+        &["--domain", "n_dot_v=0.001..1,n_dot_l=0.001..1"],
+    ]
+    .concat();
+    let (json, code) = report(&narrowed);
+    assert_eq!(code, Some(0), "{json}");
+    assert!(json["gpu"]["max_ulp"].as_f64().unwrap() <= 6.0);
+}
+
+#[test]
+fn refshades_own_brdf_passes_every_verdict_for_every_brdf_term() {
+    if adapter().is_none() {
+        return;
+    }
+    let brdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../shaders/brdf.wgsl");
+    for entry in refshade::catalogue::CATALOGUE
+        .iter()
+        .filter(|e| e.module == refshade::wgsl::Module::Brdf)
+    {
+        let (json, code) = report(&[
+            "--shader",
+            brdf,
+            "--against",
+            entry.name,
+            "--hostile",
+            "fail",
+        ]);
+        assert_eq!(code, Some(0), "{}: {json}", entry.name);
+        assert!(failed(&json).is_empty(), "{}: {json}", entry.name);
+    }
+}
+
+#[test]
+fn bad_shaders_and_calls_exit_2_with_one_line_naming_what_to_change() {
+    let unfactored = shader("ggx_unfactored.wgsl");
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &[
+                "--shader",
+                &unfactored,
+                "--against",
+                "d_ggx",
+                "--call",
+                "D_GGX(alpha, roughness)",
+            ],
+            "roughness",
+        ),
+        (
+            &[
+                "--shader",
+                &unfactored,
+                "--against",
+                "d_ggx",
+                "--call",
+                "D_GGX(alpha, n_dot_h, 1.0)",
+            ],
+            "Requires 2 arguments",
+        ),
+        (
+            &[
+                "--shader",
+                &shader("schlick_pow.wgsl"),
+                "--against",
+                "fresnel_schlick",
+                "--function",
+                "F_Schlick_scalar",
+            ],
+            "takes 3 argument(s)",
+        ),
+        (
+            &[
+                "--shader",
+                &shader("schlick_overloads.glsl"),
+                "--against",
+                "fresnel_schlick",
+                "--function",
+                "F_Schlick",
+            ],
+            "overloaded",
+        ),
+        (
+            &["--shader", &unfactored, "--against", "d_gg"],
+            "unknown function 'd_gg'",
+        ),
+        (
+            &[
+                "--shader",
+                &unfactored,
+                "--against",
+                "fresnel_schlick",
+                "--function",
+                "D_GGX",
+            ],
+            "vec3<f32>",
+        ),
+        (
+            &[
+                "--shader",
+                &unfactored,
+                "--against",
+                "d_ggx",
+                "--function",
+                "nope",
+            ],
+            "D_GGX",
+        ),
+        (
+            &[
+                "--shader",
+                &unfactored,
+                "--against",
+                "d_ggx",
+                "--domain",
+                "alpha=0..2",
+            ],
+            "inside 0..1",
+        ),
+        (&["--shader", &unfactored], "--against TERM"),
+        (&["--against", "d_ggx"], "--shader FILE"),
+    ];
+    for (args, needle) in cases {
+        let out = check(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    let dir = std::env::temp_dir().join(format!("refshade-shader-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (name, text, needle) in [
+        (
+            "imports.wgsl",
+            "#import bevy_pbr::utils\nfn f(x: f32) -> f32 { return x; }\n",
+            "naga_oil",
+        ),
+        (
+            "wesl.wgsl",
+            "import package::brdf::d_ggx;\nfn f(x: f32) -> f32 { return x; }\n",
+            "WESL",
+        ),
+        (
+            "const_in.glsl",
+            "float F(const in float f0, float v) { return f0; }\n",
+            "`const in`",
+        ),
+        (
+            "reserved.wgsl",
+            "fn refshade_harness_x(x: f32) -> f32 { return x; }\n",
+            "reserves",
+        ),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = check(&[
+            "--shader",
+            path.to_str().unwrap(),
+            "--against",
+            "d_ggx",
+            "--function",
+            "F",
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{name}: {stderr}");
+        assert!(stderr.contains(needle), "{name}: {stderr}");
+    }
+}
+
+#[test]
+fn a_user_group_0_binding_moves_the_harness_to_a_free_group() {
+    if adapter().is_none() {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("refshade-group-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bound.wgsl");
+    std::fs::write(
+        &path,
+        "@group(0) @binding(0) var<uniform> view: vec4<f32>;\n\
+         fn lambert(albedo: vec3<f32>) -> vec3<f32> { return albedo * 0.31830988618379067; }\n",
+    )
+    .unwrap();
+    let (json, code) = report(&[
+        "--shader",
+        path.to_str().unwrap(),
+        "--against",
+        "diffuse_lambert",
+        "--function",
+        "lambert",
+    ]);
+    assert_eq!(code, Some(0), "{json}");
+}
