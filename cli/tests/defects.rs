@@ -33,8 +33,13 @@ fn the_loop_limit_is_65535_iterations_per_invocation() {
         return;
     }
     let [got, _] = gpu.run_reproducer(KNOWN_DEFECTS[0].reproducer).unwrap();
-    // The first loop runs its 40,000 iterations, the second the 25,535 left of the limit.
-    assert_eq!(got as u64, LLVMPIPE_LOOP_LIMIT);
+    // The first loop runs its 40,000 iterations, the second what is left of the limit (the
+    // last iteration or two depend on where the counter is tested).
+    let got = got as u64;
+    assert!(
+        (LLVMPIPE_LOOP_LIMIT - 4..=LLVMPIPE_LOOP_LIMIT).contains(&got),
+        "{got} iterations"
+    );
 }
 
 #[test]
