@@ -454,7 +454,7 @@ mod tests {
 
     #[test]
     fn each_operator_applies_where_it_should() {
-        let src = "const K: f32 = 0.5;\nfn f(a: f32, b: f32) -> vec3<f32> {\n    let x = saturate(a) * b + K;\n    if x < 1.0 { return vec3<f32>(x); }\n    return vec3<f32>(max(a, b), b, a);\n}\n";
+        let src = "const K: f32 = 0.5;\nfn f(a: f32, b: f32) -> vec3<f32> {\n    let x = saturate(a) * b + K;\n    if x < 1.0 { return vec3<f32>(x); }\n    return vec3<f32>(max(a, b), dot(vec2<f32>(a, b), vec2<f32>(b, a)), a);\n}\n";
         let m = mutants("t", src);
         let ops: Vec<Operator> = m.iter().map(|m| m.operator).collect();
         for op in Operator::ALL {
