@@ -163,17 +163,22 @@ impl Entry {
         self.gpu_tolerance.unwrap_or(self.tolerance)
     }
 
-    /// The WGSL signature, `fn name(a: f32, ...) -> f32`.
-    pub fn wgsl_signature(&self) -> String {
+    /// The WGSL parameter list, `a: f32, b: vec3<f32>`.
+    pub fn wgsl_params(&self) -> String {
         let args: Vec<String> = self
             .args
             .iter()
             .map(|a| format!("{}: {}", a.name, a.shape.wgsl()))
             .collect();
+        args.join(", ")
+    }
+
+    /// The WGSL signature, `fn name(a: f32, ...) -> f32`.
+    pub fn wgsl_signature(&self) -> String {
         format!(
             "fn {}({}) -> {}",
             self.name,
-            args.join(", "),
+            self.wgsl_params(),
             self.output.wgsl()
         )
     }

@@ -18,9 +18,11 @@ pub use crate::wrapper::{
     compute_wrapper, fragment_wrapper, literal_wrapper, Signature, FULL_SCREEN_VERTEX,
     HARNESS_PREFIX,
 };
-pub use custom::{Against, Custom, Language, Reference, ShaderError, PROBE};
+pub use custom::{Against, Custom, Reference, PROBE};
 /// naga's shader stages, for [`Language::Glsl`].
 pub use naga::ShaderStage;
+pub use shader_error::ShaderError;
+pub use source::Language;
 /// wgpu's set of backends, re-exported so that a caller can name one without depending on wgpu.
 pub use wgpu::Backends;
 
@@ -31,6 +33,8 @@ mod device;
 mod layout;
 mod render;
 mod run;
+mod shader_error;
+mod source;
 
 /// Rows per dispatch: 2¹⁸ rows are 4096 workgroups of 64, within every adapter's limits.
 pub const CHUNK_ROWS: usize = 1 << 18;
