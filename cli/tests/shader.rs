@@ -30,6 +30,15 @@ fn report(args: &[&str]) -> (serde_json::Value, Option<i32>) {
     (json, out.status.code())
 }
 
+/// `check` with `args` exits 2 with one line on standard error that contains `needle`.
+fn assert_refused(args: &[&str], needle: &str) {
+    let out = check(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+    assert!(stderr.contains(needle), "{args:?}: {stderr}");
+}
+
 /// The verdicts that failed.
 fn failed(json: &serde_json::Value) -> Vec<String> {
     json["verdicts"]
@@ -269,11 +278,7 @@ fn bad_shaders_and_calls_exit_2_with_one_line_naming_what_to_change() {
         (&["--against", "d_ggx"], "--shader FILE"),
     ];
     for (args, needle) in cases {
-        let out = check(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
-        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+        assert_refused(args, needle);
     }
     let dir = std::env::temp_dir().join(format!("refshade-shader-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -301,18 +306,15 @@ fn bad_shaders_and_calls_exit_2_with_one_line_naming_what_to_change() {
     ] {
         let path = dir.join(name);
         std::fs::write(&path, text).unwrap();
-        let out = check(&[
+        let args = [
             "--shader",
             path.to_str().unwrap(),
             "--against",
             "d_ggx",
             "--function",
             "F",
-        ]);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{name}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{name}: {stderr}");
-        assert!(stderr.contains(needle), "{name}: {stderr}");
+        ];
+        assert_refused(&args, needle);
     }
 }
 
