@@ -72,13 +72,20 @@ impl Stats {
     /// The `p`-quantile (0 to 1) of the finite rows' ULP errors, by the nearest rank; 0 when
     /// there are none.
     pub fn percentile(&self, p: f64) -> f64 {
+        self.percentiles([p])[0]
+    }
+
+    /// [`Stats::percentile`] of each of `ps`, from one sort.
+    pub fn percentiles<const N: usize>(&self, ps: [f64; N]) -> [f64; N] {
         if self.row_ulps.is_empty() {
-            return 0.0;
+            return [0.0; N];
         }
         let mut sorted = self.row_ulps.clone();
-        let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
-        let (_, v, _) = sorted.select_nth_unstable_by(rank, |a, b| a.total_cmp(b));
-        f64::from(*v)
+        sorted.sort_unstable_by(|a, b| a.total_cmp(b));
+        ps.map(|p| {
+            let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
+            f64::from(sorted[rank])
+        })
     }
 
     /// Adds one result's components against the reference's.

@@ -75,13 +75,14 @@ impl ErrorReport {
                     .collect()
             })
         };
+        let [p50_ulp, p99_ulp, p999_ulp] = stats.percentiles([0.5, 0.99, 0.999]);
         ErrorReport {
             max_abs: stats.max_abs,
             max_rel: stats.max_rel,
             max_ulp: stats.max_ulp_beyond_abs,
-            p50_ulp: stats.percentile(0.5),
-            p99_ulp: stats.percentile(0.99),
-            p999_ulp: stats.percentile(0.999),
+            p50_ulp,
+            p99_ulp,
+            p999_ulp,
             bit_identical: (cpu_f32.is_some() && !rows.is_empty())
                 .then(|| identical as f64 / rows.len() as f64),
             worst_input: input(stats.worst_row),

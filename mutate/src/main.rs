@@ -100,10 +100,12 @@ fn classified(path: &str) -> Result<BTreeMap<String, (String, String)>, String> 
     Ok(out)
 }
 
+/// Each function of a module with the functions it calls.
+type CallGraph = Vec<(String, Vec<String>)>;
+
 /// The catalogue entries of `module` whose WGSL reaches `function` (all of them for
-/// module-scope code).
-fn reaching(module: Module, function: Option<&str>) -> Vec<&'static Entry> {
-    let graph = call_graph(module.source());
+/// module-scope code), given the module's call graph.
+fn reaching(module: Module, graph: &CallGraph, function: Option<&str>) -> Vec<&'static Entry> {
     let reaches = |from: &str| -> bool {
         let Some(target) = function else { return true };
         let mut stack = vec![from.to_string()];
@@ -167,6 +169,12 @@ fn run() -> Result<ExitCode, String> {
         fragment: false,
         hostile: HostilePolicy::Fail,
     };
+    // Each module composed with its dependencies, and its call graph, once.
+    let composed: BTreeMap<Module, (String, CallGraph)> = o
+        .modules
+        .iter()
+        .map(|&m| (m, (wgsl::compose(&[m]), call_graph(m.source()))))
+        .collect();
     let mut all: Vec<(Module, Mutant)> = Vec::new();
     for &m in &o.modules {
         all.extend(mutants(m.name(), m.source()).into_iter().map(|x| (m, x)));
@@ -192,9 +200,9 @@ fn run() -> Result<ExitCode, String> {
     let mut misclassified = Vec::new();
     for (module, mutant) in &all {
         let source = mutant.apply(module.source());
-        let composed = wgsl::compose(&[*module]);
+        let (composed, graph) = &composed[module];
         let library = composed.replacen(module.source(), &source, 1);
-        let entries = reaching(*module, mutant.function.as_deref());
+        let entries = reaching(*module, graph, mutant.function.as_deref());
         let outcome = if !valid(&library) {
             Outcome::Invalid
         } else {
@@ -232,7 +240,7 @@ fn run() -> Result<ExitCode, String> {
                 let identical = entries.iter().all(|e| {
                     let original = originals
                         .entry(e.name)
-                        .or_insert_with(|| outputs(&gpu, &composed, e, &plan))
+                        .or_insert_with(|| outputs(&gpu, composed, e, &plan))
                         .clone();
                     original.is_some() && original == outputs(&gpu, &library, e, &plan)
                 });

@@ -150,7 +150,16 @@ impl Gpu {
             ErrorReport::measure(batch, rows, os, values, reference, None, &tolerance)
         };
 
-        let (values, timing) = self.run_compute(library, sig, &planned.domain)?;
+        // One pipeline for the domain, the edges and the hostile table.
+        let hostile_runs = plan.hostile != HostilePolicy::Skip;
+        let mut batches = vec![&planned.domain, &planned.edges];
+        if hostile_runs {
+            batches.push(&planned.hostile);
+        }
+        let (mut outs, timing) = self.run_compute_batches(library, sig, &batches)?;
+        let hostile_values = hostile_runs.then(|| outs.pop().expect("the hostile batch"));
+        let edge_values = outs.pop().expect("the edges");
+        let values = outs.pop().expect("the domain");
         let mut gpu = measure(
             &planned.domain,
             &domain_rows,
@@ -168,7 +177,6 @@ impl Gpu {
             gpu.bit_identical =
                 (!domain_rows.is_empty()).then(|| same as f64 / domain_rows.len() as f64);
         }
-        let (edge_values, _) = self.run_compute(library, sig, &planned.edges)?;
         let edges = measure(
             &planned.edges,
             &edge_rows,
@@ -202,11 +210,8 @@ impl Gpu {
         } else {
             None
         };
-        report.hostile = if plan.hostile == HostilePolicy::Skip {
-            None
-        } else {
+        report.hostile = if let Some(values) = hostile_values {
             let hostile = &planned.hostile;
-            let (values, _) = self.run_compute(library, sig, hostile)?;
             let mut finite = Vec::new();
             let (mut exempt, mut exempt_ill_conditioned) = (0, 0);
             for i in 0..hostile.len() {
@@ -232,6 +237,8 @@ impl Gpu {
                 exempt_ill_conditioned,
                 counts: plan.hostile == HostilePolicy::Fail,
             })
+        } else {
+            None
         };
         report.defects = defects
             .iter()

@@ -19,11 +19,46 @@ impl Gpu {
         sig: &Signature,
         batch: &Batch,
     ) -> Result<(Vec<f32>, Timing), GpuError> {
-        self.check_batch(sig, batch)?;
+        let (mut outs, timing) = self.run_compute_batches(library, sig, &[batch])?;
+        Ok((outs.pop().expect("one batch in, one out"), timing))
+    }
+
+    /// [`Gpu::run_compute`] on several batches through one pipeline, built once: the results
+    /// of each batch, and the build time and the run time of them all.
+    pub fn run_compute_batches(
+        &self,
+        library: &str,
+        sig: &Signature,
+        batches: &[&Batch],
+    ) -> Result<(Vec<Vec<f32>>, Timing), GpuError> {
+        for batch in batches {
+            self.check_batch(sig, batch)?;
+        }
         let start = Instant::now();
         let pipeline = self.compute_pipeline(&sig.name, &compute_wrapper(library, sig))?;
         let build_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
+        let outs = batches
+            .iter()
+            .map(|batch| self.dispatch_rows(&pipeline, sig, batch))
+            .collect::<Result<_, _>>()?;
+        Ok((
+            outs,
+            Timing {
+                build_s,
+                run_s: start.elapsed().as_secs_f64(),
+                reference_s: 0.0,
+            },
+        ))
+    }
+
+    /// Every row of `batch` through the compute `pipeline`, chunk by chunk.
+    fn dispatch_rows(
+        &self,
+        pipeline: &wgpu::ComputePipeline,
+        sig: &Signature,
+        batch: &Batch,
+    ) -> Result<Vec<f32>, GpuError> {
         let os = sig.output.len();
         let mut out = Vec::with_capacity(batch.len() * os);
         for first in (0..batch.len()).step_by(CHUNK_ROWS) {
@@ -46,7 +81,7 @@ impl Gpu {
             let mut encoder = self.device.create_command_encoder(&Default::default());
             {
                 let mut pass = encoder.begin_compute_pass(&Default::default());
-                pass.set_pipeline(&pipeline);
+                pass.set_pipeline(pipeline);
                 for (g, e) in empty.iter().enumerate() {
                     pass.set_bind_group(g as u32, e, &[]);
                 }
@@ -56,14 +91,7 @@ impl Gpu {
             encoder.copy_buffer_to_buffer(&output, 0, &staging, 0, size);
             out.extend(self.read_back(encoder, &staging)?);
         }
-        Ok((
-            out,
-            Timing {
-                build_s,
-                run_s: start.elapsed().as_secs_f64(),
-                reference_s: 0.0,
-            },
-        ))
+        Ok(out)
     }
 
     pub(super) fn check_batch(&self, sig: &Signature, batch: &Batch) -> Result<(), GpuError> {
