@@ -22,10 +22,10 @@ pub struct CheckArgs {
     count: usize,
     /// Seed of the random inputs (printed, so that a run can be repeated).
     #[arg(long, default_value_t = 0x5EED)]
-    seed: u64,
+    pub seed: u64,
     /// Print one JSON object instead of the table.
     #[arg(long)]
-    json: bool,
+    pub json: bool,
     /// Exit with status 3 when no GPU adapter exists, instead of checking the CPU alone.
     #[arg(long)]
     require_gpu: bool,
@@ -77,17 +77,7 @@ fn hostile_policy(word: &str) -> Result<HostilePolicy, String> {
 impl CheckArgs {
     /// The backend of `--backend`, if given.
     pub fn backends(&self) -> Result<Option<device::Backends>, CliError> {
-        match self
-            .backend
-            .as_deref()
-            .map(|b| (b, device::parse_backend(b)))
-        {
-            None => Ok(None),
-            Some((_, Some(b))) => Ok(Some(b)),
-            Some((name, None)) => Err(CliError::Usage(format!(
-                "unknown backend '{name}'; expected one of vulkan, gl, metal, dx12"
-            ))),
-        }
+        device::backends(self.backend.as_deref())
     }
 
     /// The plan of `--count`, `--seed` and `--hostile`.
@@ -103,15 +93,6 @@ impl CheckArgs {
         })
     }
 
-    /// The seed, for the report.
-    pub fn seed(&self) -> u64 {
-        self.seed
-    }
-
-    /// `--json`.
-    pub fn json(&self) -> bool {
-        self.json
-    }
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {

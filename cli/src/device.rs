@@ -8,6 +8,18 @@ pub use refshade::gpu::{parse_backend, Backends, Gpu};
 #[cfg(not(feature = "gpu"))]
 pub use nogpu::{parse_backend, Backends, Gpu};
 
+/// The backends of a `--backend` word, if one was given.
+pub fn backends(word: Option<&str>) -> Result<Option<Backends>, crate::CliError> {
+    word.map(|b| {
+        parse_backend(b).ok_or_else(|| {
+            crate::CliError::Usage(format!(
+                "unknown backend '{b}'; expected one of vulkan, gl, metal, dx12"
+            ))
+        })
+    })
+    .transpose()
+}
+
 #[cfg(not(feature = "gpu"))]
 mod nogpu {
     use refshade::catalogue::Entry;

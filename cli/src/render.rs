@@ -125,14 +125,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
     if let Some(spec) = &args.env {
         scene.env = crate::bake::source(spec)?;
     }
-    let backends = match args.backend.as_deref() {
-        None => None,
-        Some(b) => Some(device::parse_backend(b).ok_or_else(|| {
-            CliError::Usage(format!(
-                "unknown backend '{b}'; expected one of vulkan, gl, metal, dx12"
-            ))
-        })?),
-    };
+    let backends = device::backends(args.backend.as_deref())?;
     let want_cpu = !args.gpu || args.compare.is_some();
     let want_gpu = args.gpu || args.compare.is_some();
     // The adapter first: without one there is nothing to prepare for.

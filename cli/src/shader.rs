@@ -7,9 +7,11 @@ use crate::check::CheckArgs;
 use crate::CliError;
 
 /// The largest shader file read.
+#[cfg(feature = "gpu")]
 const MAX_SHADER_BYTES: u64 = 16 << 20;
 
 /// `--tolerance ULP[,ABS]`.
+#[cfg(feature = "gpu")]
 fn tolerance(word: &str) -> Result<refshade::catalogue::Tolerance, CliError> {
     let bad = || {
         CliError::Usage(format!(
@@ -36,6 +38,7 @@ fn tolerance(word: &str) -> Result<refshade::catalogue::Tolerance, CliError> {
 }
 
 /// `--domain ARG=LO..HI`.
+#[cfg(feature = "gpu")]
 fn narrowing(word: &str) -> Result<(String, f64, f64), CliError> {
     let bad = || {
         CliError::Usage(format!(
@@ -139,18 +142,18 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
             names.join(", ")
         )
     });
-    if args.json() {
+    if args.json {
         let mut v = crate::check::report_json(&report);
         let a = gpu.adapter();
         v["adapter"] =
             serde_json::json!({"name": a.name, "backend": a.backend, "driver": a.driver});
         v["shader"] = serde_json::json!(shown);
         v["call"] = serde_json::json!(call);
-        v["seed"] = serde_json::json!(args.seed());
+        v["seed"] = serde_json::json!(args.seed);
         v["seconds"] = serde_json::json!(elapsed);
         println!("{v}");
     } else {
-        print_verdicts(&gpu, &shown, &call, args.seed(), &report, elapsed);
+        print_verdicts(&gpu, &shown, &call, args.seed, &report, elapsed);
     }
     Ok(if report.pass {
         ExitCode::SUCCESS
