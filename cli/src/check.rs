@@ -92,7 +92,6 @@ impl CheckArgs {
             hostile: self.hostile,
         })
     }
-
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
