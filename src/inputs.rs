@@ -324,13 +324,20 @@ pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
         v
     };
     let mut batch = Batch::new(args);
+    // The others sit at the lowest edge, at a generic interior point (five eighths of the
+    // way along the range: not a degenerate value such as 0 or the α floor, at which a
+    // wrong clamp of the varied slot may not show) and at the highest edge.
     let bases: Vec<Vec<f64>> = (0..3)
         .map(|b| {
             slots
                 .iter()
                 .map(|a| {
                     let e = a.edges();
-                    e[(b * (e.len() - 1)) / 2].min(4096.0)
+                    let (lo, hi) = a.range();
+                    match b {
+                        1 if a.shape != Shape::Uint => lo + 0.625 * (hi - lo),
+                        _ => e[(b * (e.len() - 1)) / 2].min(4096.0),
+                    }
                 })
                 .collect()
         })

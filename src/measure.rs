@@ -61,6 +61,12 @@ pub struct Stats {
     /// Each finite row's largest error in ULPs (over its components), in row order, for
     /// [`Stats::percentile`].
     pub row_ulps: Vec<f32>,
+    /// Sum of the signed errors in ULPs (value − reference), each clipped to the
+    /// tolerance's ULP bound, over the finite components that the absolute bound does not
+    /// admit; see [`Stats::bias`].
+    pub signed_ulp_sum: f64,
+    /// Components in `signed_ulp_sum`.
+    pub signed_count: usize,
 }
 
 impl Stats {
@@ -73,6 +79,19 @@ impl Stats {
     /// there are none.
     pub fn percentile(&self, p: f64) -> f64 {
         self.percentiles([p])[0]
+    }
+
+    /// The mean signed error in ULPs: how far the results sit above (positive) or below the
+    /// reference on average, each component clipped to the ULP bound so that a few rows
+    /// outside it (which fail accuracy anyway) do not decide it. Rounding errors of a
+    /// correct `f32` evaluation mostly cancel in it; a constant or step that is off by a
+    /// part in a million does not. 0 when no component was measured.
+    pub fn bias(&self) -> f64 {
+        if self.signed_count == 0 {
+            0.0
+        } else {
+            self.signed_ulp_sum / self.signed_count as f64
+        }
     }
 
     /// [`Stats::percentile`] of each of `ps`, from one sort.
@@ -100,6 +119,11 @@ impl Stats {
             self.nonfinite += 1;
             self.first_nonfinite.get_or_insert(row);
             return;
+        }
+        for ((v, r), (ulp, _, _)) in values.iter().zip(reference).zip(&errors) {
+            let signed = if v >= r { *ulp } else { -*ulp };
+            self.signed_ulp_sum += signed.clamp(-tolerance.ulp, tolerance.ulp);
+            self.signed_count += 1;
         }
         let mut failed = false;
         let mut row_ulp = 0.0f64;

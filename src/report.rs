@@ -22,6 +22,8 @@ pub struct ErrorReport {
     pub p99_ulp: f64,
     /// 99.9th percentile of the rows' ULP errors.
     pub p999_ulp: f64,
+    /// Mean signed error in ULPs, clipped to the ULP bound ([`crate::measure::Stats::bias`]).
+    pub bias_ulp: f64,
     /// Share of results bit-identical to the CPU `f32` evaluation, when there is one.
     pub bit_identical: Option<f64>,
     /// The input row (reals, then integers) of the largest finite error.
@@ -83,6 +85,7 @@ impl ErrorReport {
             p50_ulp,
             p99_ulp,
             p999_ulp,
+            bias_ulp: stats.bias(),
             bit_identical: (cpu_f32.is_some() && !rows.is_empty())
                 .then(|| identical as f64 / rows.len() as f64),
             worst_input: input(stats.worst_row),
@@ -115,6 +118,9 @@ pub struct Timing {
 pub enum Verdict {
     /// The compute path's finite results in the domain, within the tolerance.
     Accuracy,
+    /// The mean signed error over the domain within [`Tolerance::bias`]: no systematic
+    /// shift hides inside the ULP bound.
+    Bias,
     /// No non-finite result in the domain (or at its edges) where the reference is finite.
     Finite,
     /// The edge cases, within the tolerance.
@@ -134,6 +140,7 @@ impl Verdict {
     pub fn name(self) -> &'static str {
         match self {
             Verdict::Accuracy => "accuracy",
+            Verdict::Bias => "bias",
             Verdict::Finite => "finite",
             Verdict::Edges => "edges",
             Verdict::Literal => "literal",
@@ -153,12 +160,17 @@ pub struct HostileReport {
     /// Rows not compared: a NaN or infinite input, which WGSL lets an implementation assume
     /// never happens (WGSL §15.7.2), so no result is owed.
     pub exempt: usize,
-    /// Rows not compared because they are ill-conditioned in `f32` whatever the
+    /// Rows whose accuracy is not compared because they are ill-conditioned in `f32` whatever the
     /// implementation: a vector argument whose squared length overflows `f32` (components
     /// past about 1.8e19), which the `f64` reference normalises and no `f32` code can; or a
     /// point of the unit square past the measured range (ξ ≥ 0.999, clamped to 1), where
     /// GGX's visible-normal half vector is the direction of a vanishing vector.
     pub exempt_ill_conditioned: usize,
+    /// Of those, the rows whose result is NaN or infinite where the reference is finite:
+    /// accuracy is not owed there, a finite result is.
+    pub ill_conditioned_nonfinite: usize,
+    /// The input row of the first of them.
+    pub ill_conditioned_nonfinite_input: Vec<f64>,
     /// Whether the verdict counts towards the overall pass ([`HostilePolicy::Fail`]).
     ///
     /// [`HostilePolicy::Fail`]: crate::inputs::HostilePolicy::Fail
@@ -213,6 +225,8 @@ impl FunctionReport {
         let mut v = Vec::new();
         if let Some(g) = &self.gpu {
             v.push((Verdict::Accuracy, g.failures == 0, true));
+            let bias = g.bias_ulp.abs() <= self.tolerance.bias();
+            v.push((Verdict::Bias, bias, true));
             let edges_nonfinite = self.edges.as_ref().map_or(0, |e| e.nonfinite);
             v.push((Verdict::Finite, g.nonfinite + edges_nonfinite == 0, true));
         }
@@ -228,7 +242,8 @@ impl FunctionReport {
             }
         }
         if let Some(h) = &self.hostile {
-            v.push((Verdict::Hostile, h.errors.pass(), h.counts));
+            let pass = h.errors.pass() && h.ill_conditioned_nonfinite == 0;
+            v.push((Verdict::Hostile, pass, h.counts));
         }
         if self.gpu.is_none() {
             if let Some(c) = &self.cpu_f32 {

@@ -172,6 +172,7 @@ pub fn error_json(e: &ErrorReport) -> Value {
         "p50_ulp": e.p50_ulp,
         "p99_ulp": e.p99_ulp,
         "p999_ulp": e.p999_ulp,
+        "bias_ulp": e.bias_ulp,
         "bit_identical": e.bit_identical,
         "worst_input": e.worst_input,
         "failures": e.failures,
@@ -194,7 +195,7 @@ pub fn report_json(r: &FunctionReport) -> Value {
         "literal": r.literal.as_ref().map(error_json),
         "fragment": r.fragment.as_ref().map(error_json),
         "cpu_f32": r.cpu_f32.as_ref().map(error_json),
-        "hostile": r.hostile.as_ref().map(|h| json!({"errors": error_json(&h.errors), "exempt_nonfinite_inputs": h.exempt, "exempt_vector_overflow": h.exempt_ill_conditioned, "counts": h.counts})),
+        "hostile": r.hostile.as_ref().map(|h| json!({"errors": error_json(&h.errors), "exempt_nonfinite_inputs": h.exempt, "exempt_ill_conditioned": h.exempt_ill_conditioned, "ill_conditioned_nonfinite": h.ill_conditioned_nonfinite, "ill_conditioned_nonfinite_input": h.ill_conditioned_nonfinite_input, "counts": h.counts})),
         "known_defects": r.defects.iter().map(|d| json!({
             "name": d.name,
             "rows_left_out": d.rows,
@@ -262,10 +263,9 @@ fn print_table(
             .gpu
             .as_ref()
             .map_or("-".to_string(), |e| format!("{:.2e}", e.max_rel));
-        let p99 = r
-            .gpu
-            .as_ref()
-            .map_or("-".to_string(), |e| format!("{:.2}", e.p99_ulp));
+        let p99 = r.gpu.as_ref().map_or("-".to_string(), |e| {
+            format!("{:.2}/{:+.2}", e.p99_ulp, e.bias_ulp)
+        });
         let same = r
             .gpu
             .as_ref()

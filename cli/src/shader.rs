@@ -233,7 +233,7 @@ fn print_verdicts(
     };
     for (verdict, pass, counts) in r.verdicts() {
         let e = match verdict {
-            Verdict::Accuracy | Verdict::Finite => r.gpu.as_ref(),
+            Verdict::Accuracy | Verdict::Finite | Verdict::Bias => r.gpu.as_ref(),
             Verdict::Edges => r.edges.as_ref(),
             Verdict::Literal => r.literal.as_ref(),
             Verdict::Fragment => r.fragment.as_ref(),
@@ -242,6 +242,20 @@ fn print_verdicts(
         };
         let Some(e) = e else { continue };
         match verdict {
+            Verdict::Bias => println!(
+                "{:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>10}  {:<6} mean signed error, bound ±{} ulp",
+                "bias",
+                e.count,
+                format!("{:+.2}", e.bias_ulp),
+                "-",
+                "-",
+                "-",
+                "-",
+                "-",
+                "-",
+                if pass { "yes" } else { "NO" },
+                r.tolerance.bias()
+            ),
             Verdict::Finite => println!(
                 "{:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>10}  {:<6}",
                 "finite",
@@ -260,11 +274,18 @@ fn print_verdicts(
     }
     if let Some(h) = &r.hostile {
         println!(
-            "hostile: not compared, {} rows with a NaN or infinite input (WGSL owes them no result) and {} ill-conditioned in f32 whatever the code{}",
+            "hostile: not compared, {} rows with a NaN or infinite input (WGSL owes them no result); {} ill-conditioned in f32 whatever the code, held to a finite result alone: {} non-finite{}",
             h.exempt,
             h.exempt_ill_conditioned,
+            h.ill_conditioned_nonfinite,
             if h.counts { "" } else { "; no* = fails, not counted (--hostile=fail counts it)" }
         );
+        if h.ill_conditioned_nonfinite > 0 {
+            println!(
+                "{:<10} first non-finite ill-conditioned result at {:?}",
+                "", h.ill_conditioned_nonfinite_input
+            );
+        }
     }
     for d in &r.defects {
         println!("known defect {}: {} rows left out", d.name, d.rows);

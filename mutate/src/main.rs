@@ -1,6 +1,7 @@
 //! `refshade-mutate`: how much the GPU check catches. Seeded mutants of `shaders/*.wgsl`
 //! (see `mutants`), each composed into the library at run time and run through the check of
-//! every catalogue function that reaches the mutated code; a mutant is killed when a verdict
+//! every catalogue function of the measured modules that reaches the mutated code (a brdf
+//! mutant through the ibl terms that call it too); a mutant is killed when a verdict
 //! fails, invalid when naga rejects it, and otherwise survives. A survivor whose results are
 //! bit-identical to the original's on every generated input, and that `mutate/classified.txt`
 //! names with a reason, is equivalent; the score is killed / (valid − equivalent).
@@ -34,6 +35,7 @@ struct Options {
     count: usize,
     seed: u64,
     sample: Option<usize>,
+    only: Vec<String>,
     classified: String,
 }
 
@@ -43,6 +45,7 @@ fn options() -> Result<Options, String> {
         count: 20_000,
         seed: 0x5EED,
         sample: None,
+        only: Vec::new(),
         classified: concat!(env!("CARGO_MANIFEST_DIR"), "/classified.txt").into(),
     };
     let mut args = std::env::args().skip(1);
@@ -64,6 +67,7 @@ fn options() -> Result<Options, String> {
             "--seed" => o.seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--sample" => o.sample = Some(value()?.parse().map_err(|e| format!("--sample: {e}"))?),
             "--classified" => o.classified = value()?,
+            "--only" => o.only = value()?.split(',').map(str::to_string).collect(),
             other => return Err(format!("unknown option '{other}'")),
         }
     }
@@ -104,7 +108,7 @@ fn classified(path: &str) -> Result<BTreeMap<String, (String, String)>, String> 
 type CallGraph = Vec<(String, Vec<String>)>;
 
 /// The catalogue entries of `module` whose WGSL reaches `function` (all of them for
-/// module-scope code), given the module's call graph.
+/// module-scope code), given the call graph of the module composed with its dependencies.
 fn reaching(module: Module, graph: &CallGraph, function: Option<&str>) -> Vec<&'static Entry> {
     let reaches = |from: &str| -> bool {
         let Some(target) = function else { return true };
@@ -158,6 +162,23 @@ fn outputs(gpu: &Gpu, library: &str, entry: &Entry, plan: &Plan) -> Option<Vec<u
     Some(bits)
 }
 
+/// Each verdict of a report with the figure behind it, for `--only`.
+fn verdict_line(r: &refshade::report::FunctionReport) -> String {
+    let g = r.gpu.as_ref();
+    let h = r.hostile.as_ref().map(|h| &h.errors);
+    format!(
+        "{} (max {:.2} of {} ulp, bias {:+.2}, edges max {:.2}, hostile {} outside, {} non-finite, max {:.3e})",
+        if r.pass { "pass" } else { "FAIL" },
+        g.map_or(0.0, |g| g.max_ulp),
+        r.tolerance.ulp,
+        g.map_or(0.0, |g| g.bias_ulp),
+        r.edges.as_ref().map_or(0.0, |e| e.max_ulp),
+        h.map_or(0, |h| h.failures),
+        h.map_or(0, |h| h.nonfinite),
+        h.map_or(0.0, |h| h.max_ulp),
+    )
+}
+
 fn run() -> Result<ExitCode, String> {
     let o = options()?;
     let classes = classified(&o.classified)?;
@@ -169,15 +190,23 @@ fn run() -> Result<ExitCode, String> {
         fragment: false,
         hostile: HostilePolicy::Fail,
     };
-    // Each module composed with its dependencies, and its call graph, once.
+    // Each measured module composed with its dependencies, and the call graph of that
+    // composition, once: a mutant of brdf is checked by the ibl terms that call into brdf too.
     let composed: BTreeMap<Module, (String, CallGraph)> = o
         .modules
         .iter()
-        .map(|&m| (m, (wgsl::compose(&[m]), call_graph(m.source()))))
+        .map(|&m| {
+            let library = wgsl::compose(&[m]);
+            let graph = call_graph(&library);
+            (m, (library, graph))
+        })
         .collect();
     let mut all: Vec<(Module, Mutant)> = Vec::new();
     for &m in &o.modules {
         all.extend(mutants(m.name(), m.source()).into_iter().map(|x| (m, x)));
+    }
+    if !o.only.is_empty() {
+        all.retain(|(_, m)| o.only.contains(&m.id));
     }
     if let Some(n) = o.sample {
         // A seeded sample: a partial Fisher-Yates shuffle.
@@ -200,15 +229,28 @@ fn run() -> Result<ExitCode, String> {
     let mut misclassified = Vec::new();
     for (module, mutant) in &all {
         let source = mutant.apply(module.source());
-        let (composed, graph) = &composed[module];
-        let library = composed.replacen(module.source(), &source, 1);
-        let entries = reaching(*module, graph, mutant.function.as_deref());
+        // (entry, the mutated library it runs on, the original library).
+        let mut checks: Vec<(&Entry, String, &str)> = Vec::new();
+        for (checker, (original, graph)) in &composed {
+            if !original.contains(module.source()) {
+                continue;
+            }
+            let library = original.replacen(module.source(), &source, 1);
+            for entry in reaching(*checker, graph, mutant.function.as_deref()) {
+                checks.push((entry, library.clone(), original));
+            }
+        }
+        let library = composed[module].0.replacen(module.source(), &source, 1);
         let outcome = if !valid(&library) {
             Outcome::Invalid
         } else {
             let mut killed = false;
             let mut invalid = false;
-            for entry in &entries {
+            // The survivor's closest call: the largest share of a bound that any of its
+            // entries used, as (share, entry, what).
+            let mut closest: (f64, &str, String) = (0.0, "", String::new());
+            for (entry, library, _) in &checks {
+                let entry: &Entry = entry;
                 let custom = Custom {
                     source: library.as_str().into(),
                     signature: Signature::of(entry),
@@ -220,12 +262,37 @@ fn run() -> Result<ExitCode, String> {
                     tolerance: entry.gpu_bound(),
                     term: Some(entry.name),
                 };
-                match gpu.check_custom(&custom, &plan) {
+                let result = gpu.check_custom(&custom, &plan);
+                if !o.only.is_empty() {
+                    match &result {
+                        Ok(r) => println!("{} {}: {}", mutant.id, entry.name, verdict_line(r)),
+                        Err(e) => println!("{} {}: error {e}", mutant.id, entry.name),
+                    }
+                }
+                match result {
                     Ok(r) if !r.pass => {
                         killed = true;
                         break;
                     }
-                    Ok(_) => {}
+                    Ok(r) => {
+                        let tol = r.tolerance;
+                        if let Some(g) = &r.gpu {
+                            for (share, what) in [
+                                (
+                                    g.max_ulp / tol.ulp.max(1e-9),
+                                    format!("max {:.2} of {} ulp", g.max_ulp, tol.ulp),
+                                ),
+                                (
+                                    g.bias_ulp.abs() / tol.bias(),
+                                    format!("bias {:+.2} of ±{} ulp", g.bias_ulp, tol.bias()),
+                                ),
+                            ] {
+                                if share > closest.0 {
+                                    closest = (share, entry.name, what);
+                                }
+                            }
+                        }
+                    }
                     Err(_) => {
                         invalid = true;
                         break;
@@ -237,12 +304,12 @@ fn run() -> Result<ExitCode, String> {
             } else if killed {
                 Outcome::Killed
             } else {
-                let identical = entries.iter().all(|e| {
+                let identical = checks.iter().all(|(e, library, composed)| {
                     let original = originals
                         .entry(e.name)
                         .or_insert_with(|| outputs(&gpu, composed, e, &plan))
                         .clone();
-                    original.is_some() && original == outputs(&gpu, &library, e, &plan)
+                    original.is_some() && original == outputs(&gpu, library, e, &plan)
                 });
                 match (classes.get(&mutant.id).map(|c| c.0.as_str()), identical) {
                     (Some("equivalent"), true) => Outcome::Equivalent,
@@ -253,7 +320,7 @@ fn run() -> Result<ExitCode, String> {
                     (Some(_), _) => Outcome::Classified,
                     (None, identical) => {
                         unclassified.push(format!(
-                            "{}\t{}\t{} -> {}",
+                            "{}\t{}\t{} -> {}\t{}: {}",
                             mutant.id,
                             if identical {
                                 "bit-identical"
@@ -261,7 +328,9 @@ fn run() -> Result<ExitCode, String> {
                                 "differs"
                             },
                             &module.source()[mutant.range.clone()].replace('\n', " "),
-                            mutant.text.replace('\n', " ")
+                            mutant.text.replace('\n', " "),
+                            closest.1,
+                            closest.2
                         ));
                         Outcome::Survived
                     }

@@ -163,12 +163,32 @@ impl Domain {
     }
 
     /// Values outside the domain, or at its numerical limits, that every function must
-    /// survive: out-of-range and just-past-one cosines, NaN, ±∞ and 1e30.
+    /// survive: out-of-range (±2) and just-past-one cosines, NaN, ±∞ and 1e30, and for
+    /// magnitudes 1e19, past the radiance cap.
     pub fn hostile(self) -> &'static [f64] {
         match self {
             Domain::SampleIndex | Domain::SampleCount | Domain::Choice(_) => {
                 &[0.0, 1.0, 4_294_967_295.0]
             }
+            // A direction or derivative past 1e18 is ill-conditioned in f32 (products of two
+            // such vectors overflow), so only 1e30, which the check exempts, stands for them.
+            Domain::Direction | Domain::Derivative => &[
+                -1e-3,
+                0.0,
+                1e-6,
+                1.0,
+                1.0 + f32::EPSILON as f64,
+                -1.0,
+                2.0,
+                -2.0,
+                1e30,
+                -1e30,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NAN,
+            ],
+            // 1e19 is past the 1e18 cap of radiance and SH coefficients with a square that is
+            // still a finite f32: the cap itself is checked, not only its finiteness.
             _ => &[
                 -1e-3,
                 0.0,
@@ -176,6 +196,9 @@ impl Domain {
                 1.0,
                 1.0 + f32::EPSILON as f64,
                 -1.0,
+                2.0,
+                -2.0,
+                1e19,
                 1e30,
                 -1e30,
                 f64::INFINITY,

@@ -213,19 +213,30 @@ impl Gpu {
         report.hostile = if let Some(values) = hostile_values {
             let hostile = &planned.hostile;
             let mut finite = Vec::new();
-            let (mut exempt, mut exempt_ill_conditioned) = (0, 0);
+            let mut ill = Vec::new();
+            let mut exempt = 0;
             for i in 0..hostile.len() {
                 let (r, u) = hostile.row(i);
                 if !r.iter().all(|x| (*x as f32).is_finite()) {
                     exempt += 1;
-                } else if ill_conditioned(sig, r) {
-                    exempt_ill_conditioned += 1;
                 } else if defects.iter().any(|d| (d.affects)(r, u)) {
                     continue;
+                } else if ill_conditioned(sig, r) {
+                    ill.push(i);
                 } else {
                     finite.push(i);
                 }
             }
+            // Any finite error is admitted on an ill-conditioned row; a NaN is not.
+            let ill_report = ErrorReport::measure(
+                hostile,
+                &ill,
+                os,
+                &pick(&values, &ill),
+                &references.hostile,
+                None,
+                &Tolerance::new(f64::INFINITY, f64::INFINITY),
+            );
             Some(HostileReport {
                 errors: measure(
                     hostile,
@@ -234,7 +245,9 @@ impl Gpu {
                     &references.hostile,
                 ),
                 exempt,
-                exempt_ill_conditioned,
+                exempt_ill_conditioned: ill.len(),
+                ill_conditioned_nonfinite: ill_report.nonfinite,
+                ill_conditioned_nonfinite_input: ill_report.nonfinite_input,
                 counts: plan.hostile == HostilePolicy::Fail,
             })
         } else {
