@@ -61,11 +61,11 @@ pub struct Stats {
     /// Each finite row's largest error in ULPs (over its components), in row order, for
     /// [`Stats::percentile`].
     pub row_ulps: Vec<f32>,
-    /// Sum of the signed errors in ULPs (value − reference), each clipped to the
-    /// tolerance's ULP bound, over the finite components that the absolute bound does not
-    /// admit; see [`Stats::bias`].
-    pub signed_ulp_sum: f64,
-    /// Components in `signed_ulp_sum`.
+    /// Sum over the finite components of the signed error (value − reference) as a share
+    /// of the component's bound, max(ulp · ULP(reference), abs), clipped to [−1, 1]; see
+    /// [`Stats::bias`].
+    pub signed_share_sum: f64,
+    /// Components in `signed_share_sum`.
     pub signed_count: usize,
 }
 
@@ -81,16 +81,17 @@ impl Stats {
         self.percentiles([p])[0]
     }
 
-    /// The mean signed error in ULPs: how far the results sit above (positive) or below the
-    /// reference on average, each component clipped to the ULP bound so that a few rows
-    /// outside it (which fail accuracy anyway) do not decide it. Rounding errors of a
-    /// correct `f32` evaluation mostly cancel in it; a constant or step that is off by a
-    /// part in a million does not. 0 when no component was measured.
+    /// The mean signed error as a share of the bound: how far the results sit above
+    /// (positive) or below the reference on average, each component as a share of what the
+    /// tolerance allows it, clipped to ±1 so that rows outside the bound (which fail accuracy
+    /// anyway) do not decide it. Rounding errors of a correct `f32` evaluation mostly cancel
+    /// in it; a constant or step that is off by a part in a million does not. 0 when no
+    /// component was measured or the tolerance is zero.
     pub fn bias(&self) -> f64 {
         if self.signed_count == 0 {
             0.0
         } else {
-            self.signed_ulp_sum / self.signed_count as f64
+            self.signed_share_sum / self.signed_count as f64
         }
     }
 
@@ -120,10 +121,12 @@ impl Stats {
             self.first_nonfinite.get_or_insert(row);
             return;
         }
-        for ((v, r), (ulp, _, _)) in values.iter().zip(reference).zip(&errors) {
-            let signed = if v >= r { *ulp } else { -*ulp };
-            self.signed_ulp_sum += signed.clamp(-tolerance.ulp, tolerance.ulp);
-            self.signed_count += 1;
+        for (v, r) in values.iter().zip(reference) {
+            let bound = (tolerance.ulp * ulp_f32(*r)).max(tolerance.abs);
+            if bound > 0.0 {
+                self.signed_share_sum += ((v - r) / bound).clamp(-1.0, 1.0);
+                self.signed_count += 1;
+            }
         }
         let mut failed = false;
         let mut row_ulp = 0.0f64;
@@ -293,5 +296,39 @@ mod tests {
         assert_eq!(s.percentile(0.99), 990.0);
         assert_eq!(s.percentile(0.999), 999.0);
         assert_eq!(s.percentile(1.0), 1000.0);
+    }
+
+    #[test]
+    fn bias_is_the_mean_signed_share_of_the_bound() {
+        let tol = Tolerance::ulp(8.0);
+        let eps = f32::EPSILON as f64;
+        // Errors of ±4 ulp in turn cancel; a steady +4 ulp is half the bound.
+        let mut s = Stats::default();
+        for k in 0..100 {
+            let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+            s.add(k, &[1.0 + sign * 4.0 * eps], &[1.0], &tol);
+        }
+        assert_eq!(s.bias(), 0.0);
+        let mut s = Stats::default();
+        for k in 0..100 {
+            s.add(k, &[1.0 + 4.0 * eps], &[1.0], &tol);
+        }
+        assert_eq!(s.bias(), 0.5);
+        assert!(s.bias() > tol.bias());
+        // A row far outside the bound counts as one whole bound, no more.
+        s.add(100, &[2.0], &[1.0], &tol);
+        assert!(s.bias() < 0.51);
+        // With an absolute bound, a component near zero is a share of that bound.
+        let mut s = Stats::default();
+        s.add(0, &[1e-7], &[0.0], &Tolerance::new(8.0, 4e-7));
+        assert_eq!(s.bias(), 0.25);
+    }
+
+    #[test]
+    fn the_bias_bound_is_a_quarter_and_at_least_two_ulps() {
+        assert_eq!(Tolerance::ulp(16.0).bias(), 0.25);
+        assert_eq!(Tolerance::ulp(4.0).bias(), 0.5);
+        assert_eq!(Tolerance::ulp(1.0).bias(), 1.0);
+        assert_eq!(Tolerance::ulp(0.0).bias(), 1.0);
     }
 }

@@ -22,8 +22,9 @@ pub struct ErrorReport {
     pub p99_ulp: f64,
     /// 99.9th percentile of the rows' ULP errors.
     pub p999_ulp: f64,
-    /// Mean signed error in ULPs, clipped to the ULP bound ([`crate::measure::Stats::bias`]).
-    pub bias_ulp: f64,
+    /// Mean signed error as a share of the bound, each component clipped to ±1
+    /// ([`crate::measure::Stats::bias`]).
+    pub bias: f64,
     /// Share of results bit-identical to the CPU `f32` evaluation, when there is one.
     pub bit_identical: Option<f64>,
     /// The input row (reals, then integers) of the largest finite error.
@@ -85,7 +86,7 @@ impl ErrorReport {
             p50_ulp,
             p99_ulp,
             p999_ulp,
-            bias_ulp: stats.bias(),
+            bias: stats.bias(),
             bit_identical: (cpu_f32.is_some() && !rows.is_empty())
                 .then(|| identical as f64 / rows.len() as f64),
             worst_input: input(stats.worst_row),
@@ -118,8 +119,8 @@ pub struct Timing {
 pub enum Verdict {
     /// The compute path's finite results in the domain, within the tolerance.
     Accuracy,
-    /// The mean signed error over the domain within [`Tolerance::bias`]: no systematic
-    /// shift hides inside the ULP bound.
+    /// The mean signed error over the domain, as a share of the tolerance, within
+    /// [`Tolerance::bias`]: no systematic shift hides inside the bound.
     Bias,
     /// No non-finite result in the domain (or at its edges) where the reference is finite.
     Finite,
@@ -225,7 +226,7 @@ impl FunctionReport {
         let mut v = Vec::new();
         if let Some(g) = &self.gpu {
             v.push((Verdict::Accuracy, g.failures == 0, true));
-            let bias = g.bias_ulp.abs() <= self.tolerance.bias();
+            let bias = g.bias.abs() <= self.tolerance.bias();
             v.push((Verdict::Bias, bias, true));
             let edges_nonfinite = self.edges.as_ref().map_or(0, |e| e.nonfinite);
             v.push((Verdict::Finite, g.nonfinite + edges_nonfinite == 0, true));

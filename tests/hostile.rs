@@ -72,3 +72,35 @@ fn hostile_table_covers_spec_values() {
         assert!(Domain::Reflectance.edges().contains(&v));
     }
 }
+
+#[test]
+fn hostile_values_test_the_clamps_and_the_cap() {
+    use refshade::catalogue::Domain;
+    // ±2 is out of range and well-conditioned; 1e19 is past the 1e18 radiance cap with a
+    // square that is still a finite f32. Directions and derivatives do not take 1e19: a
+    // product of two such vectors overflows.
+    for d in [Domain::Cosine, Domain::Radiance, Domain::ShCoefficient] {
+        for v in [2.0, -2.0, 1e19] {
+            assert!(d.hostile().contains(&v), "{d:?} {v}");
+        }
+    }
+    assert!((1e19f32 * 1e19f32).is_finite());
+    assert!(!Domain::Direction.hostile().contains(&1e19));
+    assert!(Domain::Direction.hostile().contains(&2.0));
+}
+
+#[test]
+fn hostile_rows_vary_one_slot_around_an_interior_point() {
+    // The middle base of the hostile table is not an edge: at α = 1e-8 (an edge of α) the
+    // visible-normal sampler returns the normal whatever ξ is, which hid a removed clamp of ξ.
+    let entry = refshade::catalogue::find("importance_sample_ggx_visible").unwrap();
+    let batch = inputs::hostile(entry.args, 1, 0);
+    let (lo, hi) = entry.args[2].range();
+    let interior = (lo + 0.625 * (hi - lo)) as f32 as f64;
+    let rows: Vec<&[f64]> = (0..batch.len()).map(|i| batch.row(i).0).collect();
+    assert!(
+        rows.iter()
+            .any(|r| r[0] == -1e-3f32 as f64 && r[1] > 0.0 && r[5] == interior),
+        "no row with ξ.x = -1e-3 at an interior α"
+    );
+}

@@ -172,7 +172,7 @@ pub fn error_json(e: &ErrorReport) -> Value {
         "p50_ulp": e.p50_ulp,
         "p99_ulp": e.p99_ulp,
         "p999_ulp": e.p999_ulp,
-        "bias_ulp": e.bias_ulp,
+        "bias": e.bias,
         "bit_identical": e.bit_identical,
         "worst_input": e.worst_input,
         "failures": e.failures,
@@ -241,11 +241,12 @@ fn print_table(
     }
     println!("seed: {seed}");
     println!(
-        "{:<30} {:>8} {:>10} {:>8} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>8}  pass",
+        "{:<30} {:>8} {:>10} {:>8} {:>7} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>8}  pass",
         "function",
         "inputs",
         "gpu ulp",
         "p99",
+        "bias",
         "gpu rel",
         "cpu ulp",
         "bit-same",
@@ -263,9 +264,14 @@ fn print_table(
             .gpu
             .as_ref()
             .map_or("-".to_string(), |e| format!("{:.2e}", e.max_rel));
-        let p99 = r.gpu.as_ref().map_or("-".to_string(), |e| {
-            format!("{:.2}/{:+.2}", e.p99_ulp, e.bias_ulp)
-        });
+        let p99 = r
+            .gpu
+            .as_ref()
+            .map_or("-".to_string(), |e| format!("{:.2}", e.p99_ulp));
+        let bias = r
+            .gpu
+            .as_ref()
+            .map_or("-".to_string(), |e| format!("{:+.3}", e.bias));
         let same = r
             .gpu
             .as_ref()
@@ -275,11 +281,12 @@ fn print_table(
             format!("{} bad", h.errors.failures + h.errors.nonfinite)
         });
         println!(
-            "{:<30} {:>8} {:>10} {:>8} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
+            "{:<30} {:>8} {:>10} {:>8} {:>7} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>8}  {}",
             r.name,
             r.count,
             ulp(&r.gpu),
             p99,
+            bias,
             gpu_rel,
             ulp(&r.cpu_f32),
             same,

@@ -243,10 +243,10 @@ fn print_verdicts(
         let Some(e) = e else { continue };
         match verdict {
             Verdict::Bias => println!(
-                "{:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>10}  {:<6} mean signed error, bound ±{} ulp",
+                "{:<10} {:>8} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>10}  {:<6} mean signed error as a share of the tolerance, within ±{:.3}",
                 "bias",
                 e.count,
-                format!("{:+.2}", e.bias_ulp),
+                format!("{:+.3}", e.bias),
                 "-",
                 "-",
                 "-",

@@ -342,3 +342,33 @@ fn a_user_group_0_binding_moves_the_harness_to_a_free_group() {
     ]);
     assert_eq!(code, Some(0), "{json}");
 }
+
+#[test]
+fn an_ill_conditioned_row_still_owes_a_finite_result() {
+    if adapter().is_none() {
+        return;
+    }
+    // ξ past 0.999 is ill-conditioned, so its accuracy is not compared; the NaN that a
+    // sampler guarding ξ from below only gives there still fails the hostile verdict.
+    let args = [
+        "--shader",
+        &shader("ggx_sample_unclamped.wgsl"),
+        "--against",
+        "importance_sample_ggx",
+        "--function",
+        "ImportanceSampleGGX",
+        "--hostile",
+        "fail",
+    ];
+    let (json, code) = report(&args);
+    assert_eq!(failed(&json), ["hostile"], "{json}");
+    assert_eq!(code, Some(1));
+    let hostile = &json["hostile"];
+    assert_eq!(hostile["errors"]["failures"], 0, "{hostile}");
+    assert_eq!(hostile["errors"]["nonfinite"], 0, "{hostile}");
+    assert!(hostile["ill_conditioned_nonfinite"].as_u64().unwrap() > 0);
+    let first = hostile["ill_conditioned_nonfinite_input"]
+        .as_array()
+        .unwrap();
+    assert!(first[1].as_f64().unwrap() > 1.0, "ξ.y past 1: {first:?}");
+}

@@ -7,15 +7,16 @@
 //! names with a reason, is equivalent; the score is killed / (valid − equivalent).
 //!
 //! `cargo run --release -p refshade-mutate -- [--modules brdf,tonemap,color,ibl]
-//! [--count 20000] [--seed N] [--sample N] [--classified FILE]`; with `--sample`, exit status
+//! [--count 100000] [--seed N] [--sample N] [--classified FILE]`; with `--sample`, exit status
 //! 1 when a sampled mutant survives unclassified.
 
 use std::collections::BTreeMap;
 use std::process::ExitCode;
 
-use refshade::catalogue::{Entry, CATALOGUE};
+use refshade::catalogue::{Entry, Tolerance, CATALOGUE};
 use refshade::gpu::{Custom, Gpu, HostilePolicy, Plan, Signature};
 use refshade::inputs::{plan_inputs, SplitMix64};
+use refshade::measure::ulp_f32;
 use refshade::wgsl::{self, Module};
 
 mod mutants;
@@ -42,7 +43,7 @@ struct Options {
 fn options() -> Result<Options, String> {
     let mut o = Options {
         modules: vec![Module::Brdf, Module::Tonemap, Module::Color, Module::Ibl],
-        count: 20_000,
+        count: 100_000,
         seed: 0x5EED,
         sample: None,
         only: Vec::new(),
@@ -145,12 +146,16 @@ fn valid(library: &str) -> bool {
     })
 }
 
-/// Every result of `entry` over the plan's inputs, by the compute path.
-fn outputs(gpu: &Gpu, library: &str, entry: &Entry, plan: &Plan) -> Option<Vec<u32>> {
+/// Every result of `entry` over the plan's inputs, by the compute path, as bits (a NaN as
+/// `u32::MAX`), with how many of them are the domain's and the edges' (the hostile table's
+/// follow).
+fn outputs(gpu: &Gpu, library: &str, entry: &Entry, plan: &Plan) -> Option<(Vec<u32>, usize)> {
     let planned = plan_inputs(entry.args, plan);
     let sig = Signature::of(entry);
     let mut bits = Vec::new();
+    let mut in_domain = 0;
     for batch in [&planned.domain, &planned.edges, &planned.hostile] {
+        in_domain = bits.len();
         let (values, _) = gpu.run_compute(library, &sig, batch).ok()?;
         // NaNs compare equal whatever their payload.
         bits.extend(
@@ -159,7 +164,26 @@ fn outputs(gpu: &Gpu, library: &str, entry: &Entry, plan: &Plan) -> Option<Vec<u
                 .map(|v| if v.is_nan() { u32::MAX } else { v.to_bits() }),
         );
     }
-    Some(bits)
+    Some((bits, in_domain))
+}
+
+/// How far a mutant moved one result from the original's, as a share of the original's
+/// bound max(ulp · ULP, abs, the smallest normal f32); infinite where one of them is a NaN.
+fn share_of_bound(original: u32, mutated: u32, tolerance: Tolerance) -> f64 {
+    if original == mutated {
+        return 0.0;
+    }
+    if original == u32::MAX || mutated == u32::MAX {
+        return f64::INFINITY;
+    }
+    let (o, m) = (
+        f64::from(f32::from_bits(original)),
+        f64::from(f32::from_bits(mutated)),
+    );
+    let bound = (tolerance.ulp * ulp_f32(o))
+        .max(tolerance.abs)
+        .max(f64::from(f32::MIN_POSITIVE));
+    (m - o).abs() / bound
 }
 
 /// Each verdict of a report with the figure behind it, for `--only`.
@@ -171,7 +195,7 @@ fn verdict_line(r: &refshade::report::FunctionReport) -> String {
         if r.pass { "pass" } else { "FAIL" },
         g.map_or(0.0, |g| g.max_ulp),
         r.tolerance.ulp,
-        g.map_or(0.0, |g| g.bias_ulp),
+        g.map_or(0.0, |g| g.bias),
         r.edges.as_ref().map_or(0.0, |e| e.max_ulp),
         h.map_or(0, |h| h.failures),
         h.map_or(0, |h| h.nonfinite),
@@ -223,7 +247,7 @@ fn run() -> Result<ExitCode, String> {
         o.modules.iter().map(|m| m.name()).collect::<Vec<_>>(),
         o.count
     );
-    let mut originals: BTreeMap<&str, Option<Vec<u32>>> = BTreeMap::new();
+    let mut originals: BTreeMap<&str, Option<(Vec<u32>, usize)>> = BTreeMap::new();
     let mut tally: BTreeMap<Operator, BTreeMap<Outcome, usize>> = BTreeMap::new();
     let mut unclassified = Vec::new();
     let mut misclassified = Vec::new();
@@ -246,9 +270,6 @@ fn run() -> Result<ExitCode, String> {
         } else {
             let mut killed = false;
             let mut invalid = false;
-            // The survivor's closest call: the largest share of a bound that any of its
-            // entries used, as (share, entry, what).
-            let mut closest: (f64, &str, String) = (0.0, "", String::new());
             for (entry, library, _) in &checks {
                 let entry: &Entry = entry;
                 let custom = Custom {
@@ -274,25 +295,7 @@ fn run() -> Result<ExitCode, String> {
                         killed = true;
                         break;
                     }
-                    Ok(r) => {
-                        let tol = r.tolerance;
-                        if let Some(g) = &r.gpu {
-                            for (share, what) in [
-                                (
-                                    g.max_ulp / tol.ulp.max(1e-9),
-                                    format!("max {:.2} of {} ulp", g.max_ulp, tol.ulp),
-                                ),
-                                (
-                                    g.bias_ulp.abs() / tol.bias(),
-                                    format!("bias {:+.2} of ±{} ulp", g.bias_ulp, tol.bias()),
-                                ),
-                            ] {
-                                if share > closest.0 {
-                                    closest = (share, entry.name, what);
-                                }
-                            }
-                        }
-                    }
+                    Ok(_) => {}
                     Err(_) => {
                         invalid = true;
                         break;
@@ -304,13 +307,33 @@ fn run() -> Result<ExitCode, String> {
             } else if killed {
                 Outcome::Killed
             } else {
-                let identical = checks.iter().all(|(e, library, composed)| {
+                // The largest move of any result, in f32 steps, and the entry it is in.
+                // The largest move of a domain or edge result as a share of its bound, the
+                // entry it is in, and whether any hostile result moved.
+                let mut shift: (f64, &str) = (0.0, "");
+                let mut hostile_moved = false;
+                let mut identical = true;
+                for (e, library, composed) in &checks {
                     let original = originals
                         .entry(e.name)
                         .or_insert_with(|| outputs(&gpu, composed, e, &plan))
                         .clone();
-                    original.is_some() && original == outputs(&gpu, library, e, &plan)
-                });
+                    let mutated = outputs(&gpu, library, e, &plan);
+                    let (Some((a, split)), Some((b, _))) = (original, mutated) else {
+                        identical = false;
+                        continue;
+                    };
+                    identical &= a == b;
+                    hostile_moved |= a[split..] != b[split..];
+                    let most = a[..split]
+                        .iter()
+                        .zip(&b[..split])
+                        .map(|(x, y)| share_of_bound(*x, *y, e.gpu_bound()))
+                        .fold(0.0, f64::max);
+                    if most > shift.0 {
+                        shift = (most, e.name);
+                    }
+                }
                 match (classes.get(&mutant.id).map(|c| c.0.as_str()), identical) {
                     (Some("equivalent"), true) => Outcome::Equivalent,
                     (Some("equivalent"), false) => {
@@ -320,7 +343,7 @@ fn run() -> Result<ExitCode, String> {
                     (Some(_), _) => Outcome::Classified,
                     (None, identical) => {
                         unclassified.push(format!(
-                            "{}\t{}\t{} -> {}\t{}: {}",
+                            "{}\t{}\t{} -> {}\t{}",
                             mutant.id,
                             if identical {
                                 "bit-identical"
@@ -329,8 +352,20 @@ fn run() -> Result<ExitCode, String> {
                             },
                             &module.source()[mutant.range.clone()].replace('\n', " "),
                             mutant.text.replace('\n', " "),
-                            closest.1,
-                            closest.2
+                            if identical {
+                                String::new()
+                            } else {
+                                format!(
+                                    "moves {} results by at most {:.0}% of the bound{}",
+                                    shift.1,
+                                    100.0 * shift.0,
+                                    if hostile_moved {
+                                        "; hostile results move"
+                                    } else {
+                                        ""
+                                    }
+                                )
+                            }
                         ));
                         Outcome::Survived
                     }
@@ -406,5 +441,26 @@ fn main() -> ExitCode {
             eprintln!("refshade-mutate: {e}");
             ExitCode::from(2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::share_of_bound;
+    use refshade::catalogue::Tolerance;
+
+    #[test]
+    fn a_move_is_a_share_of_the_original_bound() {
+        let one = 1.0f32.to_bits();
+        let tol = Tolerance::ulp(4.0);
+        assert_eq!(share_of_bound(one, one, tol), 0.0);
+        assert_eq!(share_of_bound(one, one + 2, tol), 0.5);
+        // Near zero the absolute bound is the one that counts.
+        let tiny = Tolerance::new(4.0, 1e-6);
+        assert_eq!(
+            share_of_bound(0.0f32.to_bits(), 1e-6f32.to_bits(), tiny),
+            1e-6f32 as f64 / 1e-6
+        );
+        assert!(share_of_bound(u32::MAX, one, tol).is_infinite());
     }
 }

@@ -43,12 +43,17 @@ impl Tolerance {
         Tolerance { ulp, abs: 0.0 }
     }
 
-    /// The bound on the mean signed error in ULPs over a domain (the bias verdict): a
-    /// quarter of the ULP bound, and never under 2 ULPs, since rounding one constant to
-    /// `f32` can shift every result by half an ULP. A constant that is off by a part in a
-    /// million shifts results by 8 to 17 ULPs, inside many ULP bounds but not this one.
+    /// The bound on the mean signed error over a domain, as a share of this tolerance (the
+    /// bias verdict, [`crate::measure::Stats::bias`]): a quarter, and never under 2 ULPs'
+    /// worth, since rounding one constant to `f32` can shift every result by half an ULP.
+    /// A constant that is off by a part in a million shifts results by 8 to 17 ULPs, inside
+    /// many ULP bounds but not this one.
     pub fn bias(&self) -> f64 {
-        (self.ulp / 4.0).max(2.0)
+        if self.ulp > 0.0 {
+            (2.0 / self.ulp).clamp(0.25, 1.0)
+        } else {
+            1.0
+        }
     }
 
     /// Whether an error of `ulp` ULPs and `abs` absolute is within the bound.
