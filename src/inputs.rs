@@ -365,6 +365,42 @@ pub fn hostile(args: &[Arg], seed: u64, count: usize) -> Batch {
     batch
 }
 
+/// What a row of inputs is owed by an `f32` implementation of a function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Owed {
+    /// A result within the function's tolerance of the `f64` reference.
+    Tolerance,
+    /// A finite result (where the reference is finite), of any accuracy: the row is
+    /// ill-conditioned in `f32` whatever the code. A vector argument whose squared length
+    /// passes `f32::MAX` (components past about 1.8e19), which the `f64` reference normalises
+    /// and no `f32` code can; or a point of the unit square past its measured range
+    /// (ξ ≥ 0.999, clamped to 1), where GGX's visible-normal half vector is the direction of
+    /// a vanishing vector.
+    Finite,
+    /// Nothing: an input is NaN or infinite in `f32`, which WGSL lets an implementation
+    /// assume never happens (WGSL §15.7.2).
+    Nothing,
+}
+
+/// What the row `reals` (the real slots of `args`, in order) is owed.
+pub fn owed(args: &[Arg], reals: &[f64]) -> Owed {
+    if !reals.iter().all(|x| (*x as f32).is_finite()) {
+        return Owed::Nothing;
+    }
+    let mut at = 0;
+    for a in args.iter().filter(|a| a.shape != Shape::Uint) {
+        let v = &reals[at..at + a.shape.len()];
+        at += v.len();
+        let squared: f64 = v.iter().map(|x| x * x).sum();
+        let past_unit_square =
+            a.domain == Domain::UnitInterval && v.iter().any(|x| *x > a.domain.range().1);
+        if (v.len() > 1 && squared > f64::from(f32::MAX)) || past_unit_square {
+            return Owed::Finite;
+        }
+    }
+    Owed::Tolerance
+}
+
 /// What to do with the hostile table's verdict.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum HostilePolicy {

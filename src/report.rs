@@ -158,14 +158,11 @@ pub struct HostileReport {
     /// The rows with finite inputs, against the `f64` reference (whose clamps define the
     /// result of an out-of-domain input).
     pub errors: ErrorReport,
-    /// Rows not compared: a NaN or infinite input, which WGSL lets an implementation assume
-    /// never happens (WGSL §15.7.2), so no result is owed.
+    /// Rows not compared: owed nothing ([`crate::inputs::Owed::Nothing`], a NaN or infinite
+    /// input).
     pub exempt: usize,
-    /// Rows whose accuracy is not compared because they are ill-conditioned in `f32` whatever the
-    /// implementation: a vector argument whose squared length overflows `f32` (components
-    /// past about 1.8e19), which the `f64` reference normalises and no `f32` code can; or a
-    /// point of the unit square past the measured range (ξ ≥ 0.999, clamped to 1), where
-    /// GGX's visible-normal half vector is the direction of a vanishing vector.
+    /// Rows whose accuracy is not compared: owed a finite result alone
+    /// ([`crate::inputs::Owed::Finite`], ill-conditioned in `f32` whatever the code).
     pub exempt_ill_conditioned: usize,
     /// Of those, the rows whose result is NaN or infinite where the reference is finite:
     /// accuracy is not owed there, a finite result is.

@@ -10,6 +10,7 @@ mod device;
 mod error;
 mod render;
 mod shader;
+mod vectors;
 mod words;
 
 use error::CliError;
@@ -61,6 +62,10 @@ enum Command {
     /// Exit status 0, or 1 when --compare finds PSNR < 45 dB or an 8-bit difference above 3,
     /// 2 for bad options or files, 3 when a GPU is asked for and no adapter exists.
     Render(render::RenderArgs),
+    /// Write golden vectors for one catalogue function or `all`: every input row (domain,
+    /// edges, hostile), its f64 reference, what it is owed and the tolerance, as CSV or JSON,
+    /// for unit tests in any language.
+    Vectors(vectors::VectorsArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
         /// Print the catalogue as a Markdown table instead.
@@ -85,7 +90,7 @@ fn main() -> ExitCode {
             ) =>
         {
             eprintln!(
-                "refshade: expected a command: eval, check, lut, prefilter, render or list (see `refshade --help`)"
+                "refshade: expected a command: eval, check, lut, prefilter, render, vectors or list (see `refshade --help`)"
             );
             return ExitCode::from(2);
         }
@@ -106,6 +111,7 @@ fn main() -> ExitCode {
         Command::Lut(args) => bake::lut(&args),
         Command::Prefilter(args) => bake::prefilter(&args),
         Command::Render(args) => render::run(&args),
+        Command::Vectors(args) => vectors::run(args).map(|()| ExitCode::SUCCESS),
         Command::List { markdown } => {
             print!(
                 "{}",

@@ -4,8 +4,8 @@
 use std::time::Instant;
 
 use super::{Custom, Gpu, GpuError};
-use crate::catalogue::{defects_for, Domain, Entry, Shape, Tolerance};
-use crate::inputs::{plan_inputs, Batch, HostilePolicy, Plan, Planned};
+use crate::catalogue::{defects_for, Entry, Tolerance};
+use crate::inputs::{owed, plan_inputs, Batch, HostilePolicy, Owed, Plan, Planned};
 use crate::measure::evaluate;
 use crate::report::{cpu_report, DefectRows, ErrorReport, FunctionReport, HostileReport, Timing};
 use crate::wgsl;
@@ -217,11 +217,11 @@ impl Gpu {
             let mut exempt = 0;
             for i in 0..hostile.len() {
                 let (r, u) = hostile.row(i);
-                if !r.iter().all(|x| (*x as f32).is_finite()) {
+                if owed(&sig.args, r) == Owed::Nothing {
                     exempt += 1;
                 } else if defects.iter().any(|d| (d.affects)(r, u)) {
                     continue;
-                } else if ill_conditioned(sig, r) {
+                } else if owed(&sig.args, r) == Owed::Finite {
                     ill.push(i);
                 } else {
                     finite.push(i);
@@ -270,22 +270,4 @@ impl Gpu {
         report.settle();
         Ok(())
     }
-}
-
-/// Whether a hostile row is ill-conditioned in `f32` ([`HostileReport::exempt_ill_conditioned`]):
-/// a vector argument whose squared length passes `f32::MAX`, or a unit-square point past
-/// its measured range.
-fn ill_conditioned(sig: &Signature, reals: &[f64]) -> bool {
-    let mut at = 0;
-    for a in sig.args.iter().filter(|a| a.shape != Shape::Uint) {
-        let v = &reals[at..at + a.shape.len()];
-        at += v.len();
-        let squared: f64 = v.iter().map(|x| x * x).sum();
-        let past_unit_square =
-            a.domain == Domain::UnitInterval && v.iter().any(|x| *x > a.domain.range().1);
-        if (v.len() > 1 && squared > f64::from(f32::MAX)) || past_unit_square {
-            return true;
-        }
-    }
-    false
 }
