@@ -8,6 +8,7 @@ mod bake;
 mod check;
 mod device;
 mod error;
+mod export;
 mod render;
 mod shader;
 mod vectors;
@@ -62,6 +63,9 @@ enum Command {
     /// Exit status 0, or 1 when --compare finds PSNR < 45 dB or an 8-bit difference above 3,
     /// 2 for bad options or files, 3 when a GPU is asked for and no adapter exists.
     Render(render::RenderArgs),
+    /// Write the WGSL library (or --module M,...) as GLSL, HLSL, MSL, SPIR-V or WGSL through
+    /// naga, read back and validated, to --out/refshade.<ext>.
+    Export(export::ExportArgs),
     /// Write golden vectors for one catalogue function or `all`: every input row (domain,
     /// edges, hostile), its f64 reference, what it is owed and the tolerance, as CSV or JSON,
     /// for unit tests in any language.
@@ -90,7 +94,7 @@ fn main() -> ExitCode {
             ) =>
         {
             eprintln!(
-                "refshade: expected a command: eval, check, lut, prefilter, render, vectors or list (see `refshade --help`)"
+                "refshade: expected a command: eval, check, lut, prefilter, render, export, vectors or list (see `refshade --help`)"
             );
             return ExitCode::from(2);
         }
@@ -111,6 +115,7 @@ fn main() -> ExitCode {
         Command::Lut(args) => bake::lut(&args),
         Command::Prefilter(args) => bake::prefilter(&args),
         Command::Render(args) => render::run(&args),
+        Command::Export(args) => export::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Vectors(args) => vectors::run(args).map(|()| ExitCode::SUCCESS),
         Command::List { markdown } => {
             print!(

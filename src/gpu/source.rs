@@ -188,7 +188,7 @@ pub(super) fn parse_glsl(
     stage: naga::ShaderStage,
     original: &str,
 ) -> Result<naga::Module, ShaderError> {
-    naga::front::glsl::Frontend::default()
+    let mut module = naga::front::glsl::Frontend::default()
         .parse(&naga::front::glsl::Options::from(stage), prepared)
         .map_err(|errors| {
             if let Some(function) = const_in_function(original) {
@@ -204,7 +204,59 @@ pub(super) fn parse_glsl(
                 line: first.map(|e| e.meta.location(prepared).line_number.saturating_sub(1)),
                 message: first.map_or_else(String::new, |e| one_line(&e.kind.to_string())),
             }
-        })
+        })?;
+    end_terminated_cases(&mut module);
+    Ok(module)
+}
+
+/// Marks every `switch` case that ends in `return`, `discard`, `break` or `continue` as not
+/// falling through. naga 30's GLSL front end marks a case that ends in `return` as falling
+/// through (its own GLSL backend writes `case 0u: { ...; return x; }`), which its WGSL
+/// backend then refuses ("fall-through switch case block"); control cannot fall through
+/// such a case, so the mark changes nothing else.
+fn end_terminated_cases(module: &mut naga::Module) {
+    use naga::Statement;
+    fn terminated(block: &naga::Block) -> bool {
+        match block.last() {
+            Some(
+                Statement::Return { .. } | Statement::Kill | Statement::Break | Statement::Continue,
+            ) => true,
+            Some(Statement::Block(inner)) => terminated(inner),
+            _ => false,
+        }
+    }
+    fn walk(block: &mut naga::Block) {
+        for statement in block.iter_mut() {
+            match statement {
+                Statement::Switch { cases, .. } => {
+                    for case in cases.iter_mut() {
+                        walk(&mut case.body);
+                        if terminated(&case.body) {
+                            case.fall_through = false;
+                        }
+                    }
+                }
+                Statement::Block(b) => walk(b),
+                Statement::If { accept, reject, .. } => {
+                    walk(accept);
+                    walk(reject);
+                }
+                Statement::Loop {
+                    body, continuing, ..
+                } => {
+                    walk(body);
+                    walk(continuing);
+                }
+                _ => {}
+            }
+        }
+    }
+    for (_, f) in module.functions.iter_mut() {
+        walk(&mut f.body);
+    }
+    for ep in module.entry_points.iter_mut() {
+        walk(&mut ep.function.body);
+    }
 }
 
 /// The function with a `const in` parameter, if any: the identifier before the `(` that
