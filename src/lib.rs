@@ -16,6 +16,7 @@ pub mod lut;
 pub mod material;
 pub mod measure;
 pub mod normal;
+pub mod packages;
 pub mod real;
 pub mod render;
 pub mod report;
