@@ -1,7 +1,7 @@
 //! The shaders as import packages, generated from the plain `shaders/*.wgsl` files, which stay
 //! the single source: naga_oil modules (`#define_import_path refshade::<module>` and
-//! `#import refshade::<dependency>::{...}` lines, which plain WGSL does not allow, so they are
-//! added here rather than written into the files).
+//! `#import` lines, which plain WGSL does not allow, so they are added here rather than
+//! written into the files) and a WESL package (`import package::<dependency>::{...};`).
 
 use crate::wgsl::Module;
 
@@ -130,4 +130,68 @@ pub fn add_naga_oil_modules(
         })?;
     }
     Ok(())
+}
+
+/// The items of `dependency` that `module` uses (not as a field or a declared name).
+pub fn used_items(module: Module, dependency: Module) -> Vec<&'static str> {
+    let offered = items(dependency);
+    let mut used = std::collections::BTreeSet::new();
+    for line in module.source().lines() {
+        map_uses(line, |word| {
+            if let Some(item) = offered.iter().find(|i| **i == word) {
+                used.insert(*item);
+            }
+            None
+        });
+    }
+    offered.into_iter().filter(|i| used.contains(i)).collect()
+}
+
+/// `module`'s source as a WESL module of the package: an `import package::<dependency>::{...};`
+/// of what it uses of each module it depends on, then the plain WGSL.
+pub fn wesl_source(module: Module) -> String {
+    let mut out = String::new();
+    for dep in module.dependencies() {
+        let used = used_items(module, *dep);
+        if !used.is_empty() {
+            out.push_str(&format!(
+                "import package::{}::{{{}}};\n",
+                dep.name(),
+                used.join(", ")
+            ));
+        }
+    }
+    out.push_str(module.source());
+    out
+}
+
+/// refshade as a WESL package named `refshade`, one submodule per shader module, for
+/// `Wesl::add_package`; a consumer writes `import refshade::brdf::{d_ggx, fresnel_schlick};`.
+/// Built once, on first use, and kept for the life of the program.
+#[cfg(feature = "wesl")]
+pub fn wesl_package() -> &'static wesl::CodegenPkg {
+    use wesl::{CodegenModule, CodegenPkg};
+    static PACKAGE: std::sync::OnceLock<&'static CodegenPkg> = std::sync::OnceLock::new();
+    PACKAGE.get_or_init(|| {
+        let submodules: Vec<&'static CodegenModule> = Module::ALL
+            .iter()
+            .map(|m| {
+                &*Box::leak(Box::new(CodegenModule {
+                    name: m.name(),
+                    source: Box::leak(wesl_source(*m).into_boxed_str()),
+                    submodules: &[],
+                }))
+            })
+            .collect();
+        let root = Box::leak(Box::new(CodegenModule {
+            name: "refshade",
+            source: "",
+            submodules: Box::leak(submodules.into_boxed_slice()),
+        }));
+        Box::leak(Box::new(CodegenPkg {
+            crate_name: "refshade",
+            root,
+            dependencies: &[],
+        }))
+    })
 }

@@ -1,6 +1,7 @@
 //! refshade's shaders imported the way renderers import them: a naga_oil composer holding
-//! every module composes a consumer's `#import refshade::...`, the result validates, and the
-//! imported function gives, on the GPU, bit for bit what the plain WGSL gives.
+//! every module composes a consumer's `#import refshade::...`, and a WESL compiler with the
+//! refshade package compiles `import refshade::...;`; the results validate, and the imported
+//! functions give, on the GPU, bit for bit what the plain WGSL gives.
 
 use std::collections::HashMap;
 
@@ -8,7 +9,7 @@ use naga_oil::compose::{NagaModuleDescriptor, ShaderType};
 use refshade::catalogue::{find, Shape, CATALOGUE};
 use refshade::gpu::{Custom, HostilePolicy, Plan, Signature};
 use refshade::inputs::plan_inputs;
-use refshade::packages::{naga_oil_composer, naga_oil_source};
+use refshade::packages::{naga_oil_composer, naga_oil_source, wesl_package, wesl_source};
 use refshade::wgsl::{self, Module};
 
 mod support;
@@ -62,18 +63,14 @@ fn zero(shape: Shape) -> &'static str {
     }
 }
 
-#[test]
-fn every_catalogue_function_imports_from_its_module() {
-    // One consumer that imports each function by name from its own module and calls it
-    // (naga_oil brings in only what a shader uses, so each must be called).
+/// A consumer that imports each catalogue function by name from its own module (the line
+/// `import` writes) and calls it with zeros: naga_oil and WESL bring in only what a shader
+/// uses, so each must be called.
+fn every_function(import: impl Fn(&str, &str) -> String) -> String {
     let mut shader = String::new();
     let mut body = String::new();
     for e in CATALOGUE {
-        shader.push_str(&format!(
-            "#import refshade::{}::{}\n",
-            e.module.name(),
-            e.name
-        ));
+        shader.push_str(&import(e.module.name(), e.name));
         let args: Vec<&str> = e.args.iter().map(|a| zero(a.shape)).collect();
         body.push_str(&format!(
             "    let {} = {}({});\n",
@@ -83,6 +80,12 @@ fn every_catalogue_function_imports_from_its_module() {
         ));
     }
     shader.push_str(&format!("\nfn consumer() {{\n{body}}}\n"));
+    shader
+}
+
+#[test]
+fn every_catalogue_function_imports_from_its_module() {
+    let shader = every_function(|module, name| format!("#import refshade::{module}::{name}\n"));
     let mut composer = naga_oil_composer().unwrap();
     let module = composer
         .make_naga_module(NagaModuleDescriptor {
@@ -103,12 +106,9 @@ fn every_catalogue_function_imports_from_its_module() {
     assert!(naga::front::wgsl::parse_str(&ibl).is_err());
 }
 
-#[test]
-fn an_imported_function_matches_the_plain_wgsl_bit_for_bit() {
-    let Some(gpu) = adapter() else {
-        return;
-    };
-    let consumer = composed_consumer();
+/// `consumer_d_ggx` and `consumer_fresnel` of `consumer` give the plain WGSL's results bit
+/// for bit on every domain, edge and hostile row, and pass the check.
+fn assert_matches_plain(gpu: &refshade::gpu::Gpu, consumer: &str, how: &str) {
     let plan = Plan {
         count: 20_000,
         hostile: HostilePolicy::Fail,
@@ -119,29 +119,90 @@ fn an_imported_function_matches_the_plain_wgsl_bit_for_bit() {
         ("fresnel_schlick", "consumer_fresnel"),
     ] {
         let entry = find(term).unwrap();
-        let plain_sig = Signature::of(entry);
         let mut imported_sig = Signature::of(entry);
         imported_sig.name = consumer_name.to_string();
         let planned = plan_inputs(entry.args, &plan);
         let plain = wgsl::compose(&[entry.module]);
         for batch in [&planned.domain, &planned.edges, &planned.hostile] {
-            let (a, _) = gpu.run_compute(&plain, &plain_sig, batch).unwrap();
-            let (b, _) = gpu.run_compute(&consumer, &imported_sig, batch).unwrap();
+            let (a, _) = gpu
+                .run_compute(&plain, &Signature::of(entry), batch)
+                .unwrap();
+            let (b, _) = gpu.run_compute(consumer, &imported_sig, batch).unwrap();
             let same = a
                 .iter()
                 .zip(&b)
                 .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()));
             assert!(
                 same && a.len() == b.len(),
-                "{term}: the imported results differ"
+                "{term} {how}: the results differ"
             );
         }
-        // And the imported function passes the check itself.
-        let custom = Custom::against(entry, consumer.as_str())
+        let custom = Custom::against(entry, consumer)
             .function(consumer_name)
             .build()
             .unwrap();
         let report = gpu.check_custom(&custom, &plan).unwrap();
-        assert!(report.pass, "{term}: {report:?}");
+        assert!(report.pass, "{term} {how}: {report:?}");
     }
+}
+
+#[test]
+fn an_imported_function_matches_the_plain_wgsl_bit_for_bit() {
+    let Some(gpu) = adapter() else {
+        return;
+    };
+    assert_matches_plain(&gpu, &composed_consumer(), "through naga_oil");
+}
+
+/// `main.wesl` compiled with the refshade package, names unmangled, nothing stripped.
+fn compile_wesl(main: &str) -> String {
+    let dir = std::env::temp_dir().join(format!(
+        "refshade-wesl-{}-{}",
+        std::process::id(),
+        main.len()
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("main.wesl"), main).unwrap();
+    let mut compiler = wesl::Wesl::new(&dir);
+    compiler
+        .add_package(wesl_package())
+        .set_mangler(wesl::ManglerKind::None)
+        .use_stripping(false);
+    let wgsl = compiler
+        .compile(&"package::main".parse().unwrap())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .to_string();
+    std::fs::remove_dir_all(dir).ok();
+    wgsl
+}
+
+#[test]
+fn every_catalogue_function_imports_from_its_wesl_module() {
+    let shader = every_function(|module, name| format!("import refshade::{module}::{name};\n"));
+    let wgsl = compile_wesl(&shader);
+    validate(
+        &naga::front::wgsl::parse_str(&wgsl)
+            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&wgsl))),
+    );
+    // Dependent modules import what they use; plain naga refuses the lines.
+    let ibl = wesl_source(Module::Ibl);
+    assert!(
+        ibl.starts_with("import package::brdf::{"),
+        "{}",
+        &ibl[..200]
+    );
+    assert!(naga::front::wgsl::parse_str(&ibl).is_err());
+}
+
+#[test]
+fn a_wesl_imported_function_matches_the_plain_wgsl_bit_for_bit() {
+    let Some(gpu) = adapter() else {
+        return;
+    };
+    let consumer = compile_wesl(
+        "import refshade::brdf::{d_ggx, fresnel_schlick};\n\
+         fn consumer_d_ggx(n_dot_h: f32, alpha: f32) -> f32 { return d_ggx(n_dot_h, alpha); }\n\
+         fn consumer_fresnel(f0: vec3<f32>, v_dot_h: f32) -> vec3<f32> { return fresnel_schlick(f0, v_dot_h); }\n",
+    );
+    assert_matches_plain(&gpu, &consumer, "through WESL");
 }
