@@ -21,6 +21,8 @@ pub mod real;
 pub mod render;
 pub mod report;
 pub mod shade;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod tonemap;
 pub mod wgsl;
 pub mod wrapper;
