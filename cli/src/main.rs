@@ -9,6 +9,7 @@ mod check;
 mod device;
 mod error;
 mod export;
+mod prove;
 mod render;
 mod shader;
 mod vectors;
@@ -70,6 +71,13 @@ enum Command {
     /// edges, hostile), its f64 reference, what it is owed and the tolerance, as CSV or JSON,
     /// for unit tests in any language.
     Vectors(vectors::VectorsArgs),
+    /// Prove a BRDF's physics: the white furnace (directional albedo ≤ 1 at 32 view angles),
+    /// reciprocity, and values finite everywhere and non-negative above the horizon; of a
+    /// catalogue function in f64 on the CPU, or (--shader FILE) of your WGSL on a GPU.
+    ///
+    /// Exit status 0 when every check passes, 1 when any fails, 2 for bad options or shaders,
+    /// 3 when --shader finds no GPU adapter.
+    Prove(prove::ProveArgs),
     /// List every catalogue function with its arguments, formula and source.
     List {
         /// Print the catalogue as a Markdown table instead.
@@ -94,7 +102,7 @@ fn main() -> ExitCode {
             ) =>
         {
             eprintln!(
-                "refshade: expected a command: eval, check, lut, prefilter, render, export, vectors or list (see `refshade --help`)"
+                "refshade: expected a command: eval, check, lut, prefilter, render, export, vectors, prove or list (see `refshade --help`)"
             );
             return ExitCode::from(2);
         }
@@ -117,6 +125,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(&args),
         Command::Export(args) => export::run(&args).map(|()| ExitCode::SUCCESS),
         Command::Vectors(args) => vectors::run(args).map(|()| ExitCode::SUCCESS),
+        Command::Prove(args) => prove::run(&args),
         Command::List { markdown } => {
             print!(
                 "{}",

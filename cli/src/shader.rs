@@ -52,6 +52,29 @@ fn narrowing(word: &str) -> Result<(String, f64, f64), CliError> {
     Ok((arg.trim().to_string(), lo, hi))
 }
 
+/// The text of a shader file: a regular file of at most 16 MiB.
+#[cfg(feature = "gpu")]
+pub fn read_shader(path: &std::path::Path) -> Result<String, CliError> {
+    use std::io::Read;
+    let shown = path.display();
+    let file = std::fs::File::open(path)
+        .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
+    if !file.metadata().is_ok_and(|m| m.is_file()) {
+        return Err(CliError::Usage(format!("{shown} is not a regular file")));
+    }
+    let mut source = String::new();
+    file.take(MAX_SHADER_BYTES + 1)
+        .read_to_string(&mut source)
+        .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
+    if source.len() as u64 > MAX_SHADER_BYTES {
+        return Err(CliError::Usage(format!(
+            "{shown} is larger than {} MiB",
+            MAX_SHADER_BYTES >> 20
+        )));
+    }
+    Ok(source)
+}
+
 #[cfg(not(feature = "gpu"))]
 pub fn run(_: &CheckArgs) -> Result<ExitCode, CliError> {
     Err(CliError::NoAdapter(
@@ -63,8 +86,6 @@ pub fn run(_: &CheckArgs) -> Result<ExitCode, CliError> {
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     use refshade::catalogue;
     use refshade::gpu::{Custom, Gpu, Language, ShaderStage};
-    use std::io::Read;
-
     let (Some(path), Some(term)) = (&args.shader, &args.against) else {
         return Err(CliError::Usage(
             "--shader FILE and --against TERM go together (TERM: a name of `refshade list`)".into(),
@@ -97,21 +118,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         .iter()
         .map(|w| narrowing(w))
         .collect::<Result<Vec<_>, _>>()?;
-    let file = std::fs::File::open(path)
-        .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
-    if !file.metadata().is_ok_and(|m| m.is_file()) {
-        return Err(CliError::Usage(format!("{shown} is not a regular file")));
-    }
-    let mut source = String::new();
-    file.take(MAX_SHADER_BYTES + 1)
-        .read_to_string(&mut source)
-        .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
-    if source.len() as u64 > MAX_SHADER_BYTES {
-        return Err(CliError::Usage(format!(
-            "{shown} is larger than {} MiB",
-            MAX_SHADER_BYTES >> 20
-        )));
-    }
+    let source = read_shader(path)?;
     let mut against = Custom::against(entry, &source).language(language);
     if let Some(f) = &args.function {
         against = against.function(f);

@@ -187,7 +187,7 @@ fn bad_input_exits_2_with_one_line_that_names_what_was_expected() {
         (&["list", "--bogus"], "unexpected argument '--bogus'"),
         (
             &[],
-            "expected a command: eval, check, lut, prefilter, render, export, vectors or list",
+            "expected a command: eval, check, lut, prefilter, render, export, vectors, prove or list",
         ),
     ];
     for (args, expected) in cases {

@@ -34,7 +34,7 @@ mod layout;
 mod render;
 mod run;
 mod shader_error;
-mod source;
+pub(crate) mod source;
 
 /// Rows per dispatch: 2¹⁸ rows are 4096 workgroups of 64, within every adapter's limits.
 pub const CHUNK_ROWS: usize = 1 << 18;

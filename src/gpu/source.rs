@@ -47,7 +47,7 @@ impl Language {
 }
 
 /// Refuses the lines a module system adds, which neither naga front end reads.
-pub(super) fn module_syntax(source: &str, language: Language) -> Result<(), ShaderError> {
+pub(crate) fn module_syntax(source: &str, language: Language) -> Result<(), ShaderError> {
     for (i, line) in source.lines().enumerate() {
         let t = line.trim_start();
         let word = t.split_whitespace().next().unwrap_or("");
@@ -71,7 +71,7 @@ pub(super) fn module_syntax(source: &str, language: Language) -> Result<(), Shad
     Ok(())
 }
 
-pub(super) fn parse_wgsl(source: &str) -> Result<naga::Module, ShaderError> {
+pub(crate) fn parse_wgsl(source: &str) -> Result<naga::Module, ShaderError> {
     naga::front::wgsl::parse_str(source).map_err(|e| ShaderError::Parse {
         language: "WGSL",
         line: e.location(source).map(|l| l.line_number),
@@ -79,7 +79,7 @@ pub(super) fn parse_wgsl(source: &str) -> Result<naga::Module, ShaderError> {
     })
 }
 
-pub(super) fn validate(
+pub(crate) fn validate(
     module: &naga::Module,
     source: &str,
 ) -> Result<naga::valid::ModuleInfo, ShaderError> {
@@ -109,7 +109,7 @@ fn one_line(s: &str) -> String {
 }
 
 /// A failure of the probe, reported as the call's.
-pub(super) fn probe_failure(call: &str, e: ShaderError) -> ShaderError {
+pub(crate) fn probe_failure(call: &str, e: ShaderError) -> ShaderError {
     match e {
         ShaderError::Parse { message, .. } => ShaderError::Call {
             call: call.to_string(),
@@ -272,7 +272,7 @@ fn const_in_function(source: &str) -> Option<String> {
 }
 
 /// Refuses names with the harness's prefix.
-pub(super) fn reserved(module: &naga::Module) -> Result<(), ShaderError> {
+pub(crate) fn reserved(module: &naga::Module) -> Result<(), ShaderError> {
     let names = module
         .functions
         .iter()
@@ -295,7 +295,7 @@ pub(super) fn reserved(module: &naga::Module) -> Result<(), ShaderError> {
 }
 
 /// The first bind group (0 to 3) the source declares no binding in.
-pub(super) fn free_group(module: &naga::Module) -> Result<u32, ShaderError> {
+pub(crate) fn free_group(module: &naga::Module) -> Result<u32, ShaderError> {
     let used: Vec<u32> = module
         .global_variables
         .iter()

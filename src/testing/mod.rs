@@ -58,9 +58,9 @@ pub use microfacet::{
     DEFAULT_PROJECTED_AREA_TOLERANCE,
 };
 pub use values::{
-    assert_finite_and_non_negative, assert_reciprocal, configurations, pairs, reciprocity, values,
-    Configuration, Reciprocity, ReciprocityReport, ValuesReport, DEFAULT_CONFIGURATIONS,
-    DEFAULT_RECIPROCITY_TOLERANCE,
+    assert_finite_and_non_negative, assert_reciprocal, configurations, default_configurations,
+    pairs, reciprocity, values, Configuration, Reciprocity, ReciprocityReport, ValuesReport,
+    DEFAULT_CONFIGURATIONS, DEFAULT_RECIPROCITY_TOLERANCE,
 };
 
 /// A check's report: whether it passed, and (through `Display`) what it found.

@@ -103,6 +103,11 @@ pub fn configurations(count: usize, seed: u64) -> Vec<Configuration> {
     out
 }
 
+/// The configurations [`values`] evaluates.
+pub fn default_configurations() -> Vec<Configuration> {
+    configurations(DEFAULT_CONFIGURATIONS, 0xf1_91_7e)
+}
+
 fn relative_asymmetry(a: DVec3, b: DVec3) -> f64 {
     let scale = a.abs().max_element().max(b.abs().max_element());
     if scale == 0.0 {
@@ -290,7 +295,7 @@ impl ValuesReport {
 /// Evaluates `brdf(v, l)` on [`DEFAULT_CONFIGURATIONS`] configurations, grazing and
 /// back-facing ones included: every value must be finite, and non-negative above the horizon.
 pub fn values(brdf: impl Fn(DVec3, DVec3) -> DVec3) -> ValuesReport {
-    let configurations = configurations(DEFAULT_CONFIGURATIONS, 0xf1_91_7e);
+    let configurations = default_configurations();
     let values: Vec<DVec3> = configurations.iter().map(|c| brdf(c.v, c.l)).collect();
     ValuesReport::from_values(&configurations, &values)
 }
