@@ -1,24 +1,30 @@
 //! Property tests of the physics: energy conservation, reciprocity, normalisation, bounds,
 //! monotonicity, the sRGB round trip, and goodness of fit of the GGX samplers.
 //!
-//! Integrals are f64 product Gauss-Legendre quadrature (tests/common), accurate to about
-//! 1e-9 on these integrands, so the stated tolerances are the physics' own.
+//! The BRDF checks are `refshade::testing`'s, the ones users run on their own BRDFs: its
+//! quadrature is proven against closed forms in tests/testing.rs (a furnace error of 1e-7 at
+//! most, 1e-9 on normalisations), so the stated tolerances are the physics' own. The
+//! densities the samplers are tested against are tests/common's transcriptions, not
+//! refshade's.
 
 mod common;
 
 use approx::assert_abs_diff_eq;
-use std::f64::consts::PI;
 
 use glam::{DVec2, DVec3};
 use proptest::prelude::*;
 use refshade::brdf::*;
 use refshade::color::*;
 use refshade::ibl::*;
-use refshade::inputs::SplitMix64;
+use refshade::testing::strategies::{normal, perceptual_roughness, reflectance};
+use refshade::testing::{
+    directional_albedo, normalisation_within, projected_area_within, Check, ChiSquare, Furnace,
+    Geometry, Reciprocity,
+};
 use refshade::tonemap::*;
 use refshade::{Alpha, Roughness};
 
-/// Allowance on a directional albedo for quadrature error.
+/// Allowance on a directional albedo for quadrature error (the furnace's is 1e-7).
 const QUADRATURE_TOLERANCE: f64 = 1e-6;
 
 /// The brightest base colour for which the metallic-roughness BRDF of Karis 2013 conserves
@@ -38,105 +44,111 @@ fn config(cases: u32) -> ProptestConfig {
     }
 }
 
-/// A unit direction in the upper hemisphere with cos θ ≥ `min_cos`.
-fn direction(min_cos: f64) -> impl Strategy<Value = DVec3> {
-    (min_cos..=1.0f64, 0.0..(2.0 * PI)).prop_map(|(c, phi)| {
-        let s = (1.0 - c * c).max(0.0).sqrt();
-        DVec3::new(s * phi.cos(), s * phi.sin(), c)
-    })
+/// The view at cos θ = n_dot_v in the local frame.
+fn view(n_dot_v: f64) -> DVec3 {
+    DVec3::new((1.0 - n_dot_v * n_dot_v).max(0.0).sqrt(), 0.0, n_dot_v)
 }
 
-/// The cosines of a pair (v, l) about the normal z, in docs/SPEC.md's names.
-fn cosines(v: DVec3, l: DVec3) -> (f64, f64, f64, f64) {
-    let h = (v + l).normalize();
-    (v.z, l.z, h.z, v.dot(h))
+/// The full metallic-roughness BRDF's red channel as a lobe of (v, l).
+fn metallic_roughness(base: f64, metallic: f64, r: f64) -> impl Fn(DVec3, DVec3) -> DVec3 {
+    move |v, l| {
+        let g = Geometry::local(v, l);
+        brdf_metallic_roughness::<f64>(
+            DVec3::splat(base),
+            metallic,
+            Roughness(r),
+            g.n_dot_v,
+            g.n_dot_l,
+            g.n_dot_h,
+            g.v_dot_h,
+        )
+    }
 }
 
 proptest! {
     #![proptest_config(config(96))]
 
     #[test]
-    fn metallic_roughness_brdf_conserves_energy(n_dot_v in 0.01..=1.0f64, metallic in 0.0..=1.0f64, r in 0.0..=1.0f64, base in 0.0..=MAX_CONSERVING_BASE_COLOUR) {
-        let albedo = common::directional_albedo(n_dot_v, (r * r).max(0.045 * 0.045), |c| {
-            brdf_metallic_roughness::<f64>(DVec3::splat(base), metallic, Roughness(r), c.n_dot_v, c.n_dot_l, c.n_dot_h, c.v_dot_h).x
-        });
+    fn metallic_roughness_brdf_conserves_energy(n_dot_v in 0.01..=1.0f64, metallic in reflectance(), r in perceptual_roughness(), base in 0.0..=MAX_CONSERVING_BASE_COLOUR) {
+        let brdf = metallic_roughness(base, metallic, r.0);
+        let albedo = directional_albedo(view(n_dot_v), (r.0 * r.0).max(0.045 * 0.045), |v, l| brdf(v, l).x);
         prop_assert!(albedo <= 1.0 + QUADRATURE_TOLERANCE, "albedo {albedo}");
         prop_assert!(albedo > 0.0 || base == 0.0);
     }
 
     #[test]
-    fn specular_lobes_with_unit_fresnel_conserve_energy(n_dot_v in 0.01..=1.0f64, r in 0.0..=1.0f64) {
+    fn specular_lobes_with_unit_fresnel_conserve_energy(n_dot_v in 0.01..=1.0f64, r in perceptual_roughness()) {
         // F = 1 (f0 = 1): what remains is D G / (4 n·v n·l), for both geometry terms.
-        let schlick = common::directional_albedo(n_dot_v, (r * r).max(0.045 * 0.045), |c| {
-            specular_cook_torrance::<f64>(DVec3::ONE, c.n_dot_v, c.n_dot_l, c.n_dot_h, c.v_dot_h, Roughness(r)).x
+        let width = (r.0 * r.0).max(0.045 * 0.045);
+        let schlick = directional_albedo(view(n_dot_v), width, |v, l| {
+            let c = Geometry::local(v, l);
+            specular_cook_torrance::<f64>(DVec3::ONE, c.n_dot_v, c.n_dot_l, c.n_dot_h, c.v_dot_h, r).x
         });
-        let alpha = Alpha((r * r).max(0.045 * 0.045));
-        let correlated = common::directional_albedo(n_dot_v, alpha.0, |c| {
+        let alpha = Alpha(width);
+        let correlated = directional_albedo(view(n_dot_v), width, |v, l| {
+            let c = Geometry::local(v, l);
             d_ggx(c.n_dot_h, alpha) * v_smith_ggx_correlated(c.n_dot_v, c.n_dot_l, alpha)
         });
         prop_assert!(schlick <= 1.0 + QUADRATURE_TOLERANCE, "Schlick-GGX lobe {schlick}");
         prop_assert!(correlated <= 1.0 + QUADRATURE_TOLERANCE, "height-correlated lobe {correlated}");
     }
+}
+
+proptest! {
+    #![proptest_config(config(24))]
 
     #[test]
-    fn brdfs_are_reciprocal(v in direction(1e-3), l in direction(1e-3), r in 0.0..=1.0f64, metallic in 0.0..=1.0f64, f0 in 0.0..=1.0f64) {
-        let (nv, nl, nh, vh) = cosines(v, l);
-        let close = |a: DVec3, b: DVec3| (a - b).abs().max_element() <= 1e-12 * a.abs().max_element().max(1e-300);
+    fn brdfs_are_reciprocal(r in perceptual_roughness(), metallic in reflectance(), f0 in reflectance()) {
+        // 4,096 pairs per case, grazing ones included; relative asymmetry ≤ 1e-9 (at grazing,
+        // v·h and l·h round apart by 1e-16, which (1 − v·h)⁵ amplifies to 1e-11).
+        let exact = Reciprocity::new();
         let albedo = DVec3::new(0.9, 0.5, 0.1);
         let f0 = DVec3::splat(f0);
-        prop_assert!(close(diffuse_lambert::<f64>(albedo), diffuse_lambert::<f64>(albedo)));
-        prop_assert!(close(
-            diffuse_burley::<f64>(albedo, nv, nl, vh, Roughness(r)),
-            diffuse_burley::<f64>(albedo, nl, nv, vh, Roughness(r))
-        ));
-        prop_assert!(close(
-            specular_cook_torrance::<f64>(f0, nv, nl, nh, vh, Roughness(r)),
-            specular_cook_torrance::<f64>(f0, nl, nv, nh, vh, Roughness(r))
-        ));
-        let alpha = Roughness(r).alpha();
-        let correlated = |a: f64, b: f64| fresnel_schlick::<f64>(f0, vh) * d_ggx(nh, alpha) * v_smith_ggx_correlated(a, b, alpha);
-        prop_assert!(close(correlated(nv, nl), correlated(nl, nv)));
-        prop_assert!(close(
-            brdf_metallic_roughness::<f64>(albedo, metallic, Roughness(r), nv, nl, nh, vh),
-            brdf_metallic_roughness::<f64>(albedo, metallic, Roughness(r), nl, nv, nh, vh)
-        ));
+        let burley = move |v, l| {
+            let c = Geometry::local(v, l);
+            diffuse_burley::<f64>(albedo, c.n_dot_v, c.n_dot_l, c.v_dot_h, r)
+        };
+        let cook_torrance = move |v, l| {
+            let c = Geometry::local(v, l);
+            specular_cook_torrance::<f64>(f0, c.n_dot_v, c.n_dot_l, c.n_dot_h, c.v_dot_h, r)
+        };
+        let alpha = r.alpha();
+        let correlated = move |v, l| {
+            let c = Geometry::local(v, l);
+            fresnel_schlick::<f64>(f0, c.v_dot_h) * d_ggx(c.n_dot_h, alpha) * v_smith_ggx_correlated(c.n_dot_v, c.n_dot_l, alpha)
+        };
+        // The shade-level terms clamp n·v to ≥ 1e-4 and n·l to ≥ 0: reciprocal above the clamp.
+        let shade_level = exact.clone().min_cosine(1e-4);
+        for (name, report) in [
+            ("Lambert", exact.check(|_, _| diffuse_lambert::<f64>(albedo))),
+            ("Burley", exact.check(burley)),
+            ("height-correlated GGX", exact.check(correlated)),
+            ("Cook-Torrance", shade_level.check(cook_torrance)),
+            ("metallic-roughness", shade_level.check(metallic_roughness(0.7, metallic, r.0))),
+        ] {
+            prop_assert!(report.pass(), "{name}: {report}");
+        }
     }
+}
+
+proptest! {
+    #![proptest_config(config(96))]
 
     #[test]
     fn charlie_sheen_is_normalised(alpha in 0.002..=1.0f64) {
-        // ∫ D(h) (n·h) dω_h = 1 [Estevez and Kulla 2017]: the lobe sin^(1/α) θ peaks at the
-        // horizon, so the panels are even in θ and fine enough for its width √α there.
-        let rule = common::gauss_legendre(24);
-        let breaks: Vec<f64> = (0..=64).map(|i| PI / 2.0 * i as f64 / 64.0).collect();
-        let total = 2.0 * PI * common::integrate_panels(&breaks, &rule, |t| {
-            d_charlie(t.cos(), Alpha(alpha)) * t.cos() * t.sin()
-        });
-        prop_assert!((total - 1.0).abs() < 1e-9, "∫ D cos = {total}");
+        // ∫ D(h) (n·h) dω_h = 1 [Estevez and Kulla 2017].
+        let report = normalisation_within(1e-9, alpha, |h| d_charlie(h.z, Alpha(alpha)));
+        prop_assert!(report.pass(), "{report}");
     }
 
     #[test]
-    fn ggx_is_normalised_and_smith_lambda_matches_its_projected_area(alpha in 0.002..=1.0f64, n_dot_v in 0.05..=1.0f64) {
-        let alpha = Alpha(alpha);
-        let rule = common::gauss_legendre(24);
-        // ∫ D(h) (n·h) dω_h = 1 over the hemisphere.
-        let total = 2.0 * PI * common::integrate_panels(&common::theta_breaks(alpha.0), &rule, |t| {
-            d_ggx(t.cos(), alpha) * t.cos() * t.sin()
-        });
-        prop_assert!((total - 1.0).abs() < 1e-9, "∫ D cos = {total}");
-        // Smith's projected-area identity: ∫ G1(v) max(0, v·h) D(h) dω_h = n·v, with
-        // G1 = 1 / (1 + Λ(n·v)) [Heitz 2014, eq. 20].
-        let v = DVec3::new((1.0 - n_dot_v * n_dot_v).sqrt(), 0.0, n_dot_v);
-        let g1 = 1.0 / (1.0 + lambda_ggx(n_dot_v, alpha));
-        let phi_rule = common::gauss_legendre(32);
-        let phi_breaks: Vec<f64> = (0..=8).map(|i| PI * i as f64 / 8.0).collect();
-        let projected = 2.0 * common::integrate_panels(&common::theta_breaks(alpha.0), &rule, |t| {
-            let (st, ct) = t.sin_cos();
-            st * common::integrate_panels(&phi_breaks, &phi_rule, |phi| {
-                let h = DVec3::new(st * phi.cos(), st * phi.sin(), ct);
-                d_ggx(ct, alpha) * v.dot(h).max(0.0)
-            })
-        }) * g1;
-        prop_assert!((projected - n_dot_v).abs() < 2e-5, "{projected} vs n·v {n_dot_v}");
+    fn ggx_is_normalised_and_smith_lambda_matches_its_projected_area(alpha in 0.002..=1.0f64) {
+        let d = |h: DVec3| d_ggx(h.z, Alpha(alpha));
+        let report = normalisation_within(1e-9, alpha, d);
+        prop_assert!(report.pass(), "{report}");
+        // Smith's projected-area identity with G1 = 1 / (1 + Λ(n·v)) [Heitz 2014, eq. 20].
+        let report = projected_area_within(2e-5, alpha, d, |v| 1.0 / (1.0 + lambda_ggx(v.z, Alpha(alpha))));
+        prop_assert!(report.pass(), "{report}");
     }
 
     #[test]
@@ -200,30 +212,16 @@ proptest! {
 }
 
 #[test]
-fn metallic_roughness_brdf_conserves_energy_on_a_sweep_through_its_worst_cases() {
-    // The random cases above, plus a deterministic sweep through grazing n·v, low roughness
-    // and dielectrics, where the model comes closest to 1.
-    for n_dot_v in [0.02, 0.1, 0.175, 0.3, 0.5, 0.8, 1.0] {
-        for r in [0.0f64, 0.1, 0.3, 0.6, 1.0] {
-            for metallic in [0.0, 0.25, 1.0] {
-                let albedo = common::directional_albedo(n_dot_v, (r * r).max(0.045 * 0.045), |c| {
-                    let base = DVec3::splat(MAX_CONSERVING_BASE_COLOUR);
-                    brdf_metallic_roughness::<f64>(
-                        base,
-                        metallic,
-                        Roughness(r),
-                        c.n_dot_v,
-                        c.n_dot_l,
-                        c.n_dot_h,
-                        c.v_dot_h,
-                    )
-                    .x
-                });
-                assert!(
-                    albedo <= 1.0 + QUADRATURE_TOLERANCE,
-                    "n·v {n_dot_v} r {r} metallic {metallic}: {albedo}"
-                );
-            }
+fn metallic_roughness_brdf_passes_the_furnace_through_its_worst_cases() {
+    // The random cases above, plus the white furnace at 32 views down to n·v = 0.01 through
+    // low roughness and dielectrics, where the model comes closest to 1.
+    for r in [0.0f64, 0.1, 0.3, 0.6, 1.0] {
+        for metallic in [0.0, 0.25, 1.0] {
+            let report = Furnace::new()
+                .width((r * r).max(0.045 * 0.045))
+                .tolerance(QUADRATURE_TOLERANCE)
+                .check(metallic_roughness(MAX_CONSERVING_BASE_COLOUR, metallic, r));
+            assert!(report.pass(), "r {r} metallic {metallic}: {report}");
         }
     }
 }
@@ -233,22 +231,14 @@ fn karis_model_overshoots_for_white_dielectrics_near_grazing() {
     // A known property of docs/SPEC.md's model, pinned so that a change to it is noticed: the
     // worst case over n·v and r is n·v ≈ 0.175 at the smallest roughness.
     let albedo = |base: f64| {
-        common::directional_albedo(0.175, 0.045 * 0.045, |c| {
-            brdf_metallic_roughness::<f64>(
-                DVec3::splat(base),
-                0.0,
-                Roughness(0.0),
-                c.n_dot_v,
-                c.n_dot_l,
-                c.n_dot_h,
-                c.v_dot_h,
-            )
-            .x
-        })
+        let brdf = metallic_roughness(base, 0.0, 0.0);
+        directional_albedo(view(0.175), 0.045 * 0.045, |v, l| brdf(v, l).x)
     };
     let white = albedo(1.0);
     assert!(white > 1.09 && white < 1.095, "{white}");
     assert!(albedo(MAX_CONSERVING_BASE_COLOUR) < 1.0);
+    let report = Furnace::new().check(metallic_roughness(1.0, 0.0, 0.0));
+    assert!(!report.pass() && report.max_albedo > 1.09, "{report}");
 }
 
 #[test]
@@ -303,151 +293,52 @@ fn srgb_curves_are_continuous_and_monotone_at_their_thresholds() {
     assert_abs_diff_eq!(linear_to_srgb(1.0f64), 1.0, epsilon = 1e-15);
 }
 
-/// The upper tail of χ² with `dof` degrees of freedom at probability 1e-4, by the
-/// Wilson-Hilferty approximation.
-fn chi_square_critical(dof: f64) -> f64 {
-    let z = 3.719; // one-sided normal quantile of 1e-4
-    let a = 2.0 / (9.0 * dof);
-    dof * (1.0 - a + z * a.sqrt()).powi(3)
-}
-
-/// Pearson's χ² of observed counts against expected probabilities, pooling the bins whose
-/// expected count is below 5 into one; returns (statistic, degrees of freedom).
-fn chi_square(observed: &[u64], expected_probability: &[f64], samples: u64) -> (f64, f64) {
-    let (mut chi2, mut dof) = (0.0, 0.0);
-    let (mut pooled_o, mut pooled_e) = (0.0, 0.0);
-    for (o, p) in observed.iter().zip(expected_probability) {
-        let e = p * samples as f64;
-        if e < 5.0 {
-            pooled_o += *o as f64;
-            pooled_e += e;
-        } else {
-            chi2 += (*o as f64 - e).powi(2) / e;
-            dof += 1.0;
-        }
-    }
-    if pooled_e >= 5.0 {
-        chi2 += (pooled_o - pooled_e).powi(2) / pooled_e;
-        dof += 1.0;
-    }
-    (chi2, dof - 1.0)
-}
-
-const THETA_BINS: usize = 16;
-const PHI_BINS: usize = 16;
-
-/// Bin edges in θ_h at equal GGX probability, from the closed-form CDF
-/// P(θ_h ≤ θ) = tan²θ / (α² + tan²θ), inverted: tan²θ = α² P / (1 − P).
-fn ggx_theta_edges(alpha: f64) -> Vec<f64> {
-    (0..=THETA_BINS)
-        .map(|i| {
-            let p = i as f64 / THETA_BINS as f64;
-            if i == THETA_BINS {
-                PI / 2.0
-            } else {
-                (alpha * (p / (1.0 - p)).sqrt()).atan()
-            }
-        })
-        .collect()
-}
-
-fn bin_of(h: DVec3, theta_edges: &[f64]) -> usize {
-    let theta = h.z.clamp(-1.0, 1.0).acos();
-    let t = theta_edges
-        .partition_point(|e| *e <= theta)
-        .clamp(1, THETA_BINS)
-        - 1;
-    let phi = h.y.atan2(h.x).rem_euclid(2.0 * PI);
-    let p = ((phi / (2.0 * PI)) * PHI_BINS as f64) as usize;
-    t * PHI_BINS + p.min(PHI_BINS - 1)
-}
-
-fn histogram(
-    samples: u64,
-    seed: u64,
-    theta_edges: &[f64],
-    mut sample: impl FnMut(DVec2) -> DVec3,
-) -> Vec<u64> {
-    let mut rng = SplitMix64::new(seed);
-    let mut counts = vec![0u64; THETA_BINS * PHI_BINS];
-    for _ in 0..samples {
-        let h = sample(DVec2::new(rng.next_f64(), rng.next_f64()));
-        assert!(
-            (h.length() - 1.0).abs() < 1e-12,
-            "sample {h} is not unit length"
-        );
-        counts[bin_of(h, theta_edges)] += 1;
-    }
-    counts
+/// The samplers' test: 256 bins at equal probability of the stated density, 200,000
+/// samples, significance 1e-4.
+fn chi_square_test(seed: u64) -> ChiSquare {
+    ChiSquare::new().seed(seed).significance(1e-4)
 }
 
 #[test]
 fn importance_sample_ggx_fits_the_ggx_density() {
-    // Equal-probability θ bins from the CDF and uniform φ bins: each of the 256 bins expects
-    // 1/256 of the samples, independently of the sampler's own inversion.
-    let samples = 200_000;
+    // The density of half vectors is D(h) (n·h), D by tests/common's transcription.
     for (i, alpha) in [0.05, 0.3, 0.7, 1.0].into_iter().enumerate() {
-        let edges = ggx_theta_edges(alpha);
-        let counts = histogram(samples, 17 + i as u64, &edges, |xi| {
-            importance_sample_ggx::<f64>(xi, Alpha(alpha))
-        });
-        let expected = vec![1.0 / (THETA_BINS * PHI_BINS) as f64; THETA_BINS * PHI_BINS];
-        let (chi2, dof) = chi_square(&counts, &expected, samples);
-        assert!(
-            chi2 < chi_square_critical(dof),
-            "α {alpha}: χ² {chi2:.1} with {dof} dof"
-        );
+        let pdf = |h: DVec3| {
+            if h.z > 0.0 {
+                common::d_ggx(h.z, alpha) * h.z
+            } else {
+                0.0
+            }
+        };
+        let report = chi_square_test(17 + i as u64)
+            .check(|xi| importance_sample_ggx::<f64>(xi, Alpha(alpha)), pdf);
+        assert!(report.pass(), "α {alpha}: {report}");
     }
 }
 
 #[test]
 fn importance_sample_ggx_visible_fits_the_visible_normal_density() {
-    // Expected bin probabilities by quadrature of D_v(h) = G1(v) max(0, v·h) D(h) / (n·v),
-    // with G1 = 1 / (1 + Λ) in closed form from its definition (not refshade's).
-    let samples = 200_000;
-    let rule = common::gauss_legendre(8);
+    // D_v(h) = G1(v) max(0, v·h) D(h) / (n·v), with G1 = 1 / (1 + Λ) in closed form from its
+    // definition (tests/common's, not refshade's).
     let mut seed = 101;
     for alpha in [0.1, 0.5, 1.0] {
         for n_dot_v in [0.2f64, 0.7, 1.0] {
-            let v = DVec3::new((1.0 - n_dot_v * n_dot_v).sqrt(), 0.0, n_dot_v);
+            let v = view(n_dot_v);
             let g1 = 1.0 / (1.0 + common::lambda_ggx(n_dot_v, alpha));
-            let edges = ggx_theta_edges(alpha);
-            let mut expected = Vec::with_capacity(THETA_BINS * PHI_BINS);
-            for t in 0..THETA_BINS {
-                for p in 0..PHI_BINS {
-                    let phi_edges = [
-                        2.0 * PI * p as f64 / PHI_BINS as f64,
-                        2.0 * PI * (p + 1) as f64 / PHI_BINS as f64,
-                    ];
-                    let theta_sub: Vec<f64> = (0..=4)
-                        .map(|k| edges[t] + (edges[t + 1] - edges[t]) * k as f64 / 4.0)
-                        .collect();
-                    let phi_sub: Vec<f64> = (0..=4)
-                        .map(|k| phi_edges[0] + (phi_edges[1] - phi_edges[0]) * k as f64 / 4.0)
-                        .collect();
-                    expected.push(common::integrate_panels(&theta_sub, &rule, |theta| {
-                        let (st, ct) = theta.sin_cos();
-                        st * common::integrate_panels(&phi_sub, &rule, |phi| {
-                            let h = DVec3::new(st * phi.cos(), st * phi.sin(), ct);
-                            g1 * v.dot(h).max(0.0) * common::d_ggx(ct, alpha) / n_dot_v
-                        })
-                    }));
+            let pdf = |h: DVec3| {
+                if h.z > 0.0 {
+                    g1 * v.dot(h).max(0.0) * common::d_ggx(h.z, alpha) / n_dot_v
+                } else {
+                    0.0
                 }
-            }
-            let total: f64 = expected.iter().sum();
-            assert!(
-                (total - 1.0).abs() < 1e-3,
-                "α {alpha} n·v {n_dot_v}: the density integrates to {total}"
-            );
+            };
             seed += 1;
-            let counts = histogram(samples, seed, &edges, |xi| {
-                importance_sample_ggx_visible::<f64>(xi, v, Alpha(alpha))
-            });
-            let (chi2, dof) = chi_square(&counts, &expected, samples);
-            assert!(
-                chi2 < chi_square_critical(dof),
-                "α {alpha} n·v {n_dot_v}: χ² {chi2:.1} with {dof} dof"
+            let report = chi_square_test(seed).check(
+                |xi: DVec2| importance_sample_ggx_visible::<f64>(xi, v, Alpha(alpha)),
+                pdf,
             );
+            assert!(report.pass(), "α {alpha} n·v {n_dot_v}: {report}");
+            assert!((report.density_integral - 1.0).abs() < 1e-3, "{report}");
         }
     }
 }
@@ -457,7 +348,7 @@ proptest! {
 
     #[test]
     fn perturbed_normals_are_unit_and_flat_maps_change_nothing(
-        n in direction(0.0), a in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), tex in (0.0..=1.0f64, 0.0..=1.0f64, 0.3..=1.0f64), w in -1.0..1.0f64,
+        n in normal(), a in (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), tex in (0.0..=1.0f64, 0.0..=1.0f64, 0.3..=1.0f64), w in -1.0..1.0f64,
     ) {
         use refshade::normal::{perturb_normal, perturb_normal_tangent, GreenConvention};
         // A surface patch through the origin: tangent axes t, b ⟂ n; positions p = s t + u b.

@@ -108,8 +108,13 @@ pub fn default_configurations() -> Vec<Configuration> {
     configurations(DEFAULT_CONFIGURATIONS, 0xf1_91_7e)
 }
 
-fn relative_asymmetry(a: DVec3, b: DVec3) -> f64 {
-    let scale = a.abs().max_element().max(b.abs().max_element());
+/// Values this far below the largest of a check are compared absolutely, at this share of
+/// it: their relative asymmetry is rounding amplified by cancellation (Schlick's (1 − v·h)⁵
+/// with f0 = 0 at v·h → 1), not a defect.
+const ASYMMETRY_FLOOR: f64 = 1e-6;
+
+fn relative_asymmetry(a: DVec3, b: DVec3, floor: f64) -> f64 {
+    let scale = a.abs().max_element().max(b.abs().max_element()).max(floor);
     if scale == 0.0 {
         0.0
     } else {
@@ -122,8 +127,9 @@ fn relative_asymmetry(a: DVec3, b: DVec3) -> f64 {
 pub struct ReciprocityReport {
     /// Pairs compared.
     pub count: usize,
-    /// The largest |f(v, l) − f(l, v)| over the larger of the two, per channel (non-finite
-    /// values count as infinitely asymmetric).
+    /// The largest |f(v, l) − f(l, v)| over the larger of the two, per channel, or over 1e-6
+    /// of the largest value of the check where both are smaller than that (non-finite values
+    /// count as infinitely asymmetric).
     pub max_asymmetry: f64,
     /// The pair where it is reached, and the two values.
     pub worst: Option<(Geometry, DVec3, DVec3)>,
@@ -146,9 +152,15 @@ impl ReciprocityReport {
             worst: None,
             tolerance,
         };
+        let largest = forward
+            .iter()
+            .chain(backward)
+            .filter(|f| f.is_finite())
+            .map(|f| f.abs().max_element())
+            .fold(0.0, f64::max);
         for ((&(v, l), &a), &b) in pairs.iter().zip(forward).zip(backward) {
             let asymmetry = if a.is_finite() && b.is_finite() {
-                relative_asymmetry(a, b)
+                relative_asymmetry(a, b, largest * ASYMMETRY_FLOOR)
             } else {
                 f64::INFINITY
             };
