@@ -23,7 +23,16 @@ fn readme_quick_start_is_two_commands() {
 #[test]
 fn readme_shows_the_examples_own_code() {
     let readme = include_str!("../README.md");
-    let example = include_str!("../examples/check_my_shader.rs");
+    for example in [
+        include_str!("../examples/check_my_shader.rs"),
+        include_str!("../examples/prove_my_brdf.rs"),
+    ] {
+        assert_example_in(readme, example);
+    }
+}
+
+/// The lines of `example` between its README markers appear in `readme`, unindented once.
+fn assert_example_in(readme: &str, example: &str) {
     let start =
         example.find("// README:start\n").expect("start marker") + "// README:start\n".len();
     let end = example.find("    // README:end").expect("end marker");
@@ -33,6 +42,7 @@ fn readme_shows_the_examples_own_code() {
         .collect();
     assert!(
         readme.contains(&body.join("\n")),
-        "README.md's custom-shader example differs from examples/check_my_shader.rs"
+        "README.md's copy of an example differs from examples/: {}",
+        body.join("\n")
     );
 }

@@ -294,3 +294,11 @@ fn a_failing_strategy_shrinks_to_a_readable_counterexample() {
     assert!(g.n_dot_l <= 0.5 && g.n_dot_v == 1.0, "{text}");
     assert!(g.n.z == 1.0, "{text}");
 }
+
+#[path = "../examples/prove_my_brdf.rs"]
+mod prove_my_brdf;
+
+#[test]
+fn the_readme_example_runs() {
+    prove_my_brdf::main();
+}

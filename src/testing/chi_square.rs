@@ -37,7 +37,7 @@ impl Default for ChiSquare {
             theta_bins: 16,
             phi_bins: 16,
             samples: 200_000,
-            seed: 0xc41_5a,
+            seed: 0x000c_415a,
             significance: 1e-3,
         }
     }

@@ -89,8 +89,9 @@ pub fn projected_area_within(
             .map(|n| n.weight * g * v.dot(n.direction).max(0.0) * d(n.direction))
             .sum();
         let error = (integral - n_dot_v).abs();
-        if !(error <= worst_error) {
-            worst_error = if error.is_nan() { f64::INFINITY } else { error };
+        let error = if error.is_nan() { f64::INFINITY } else { error };
+        if error > worst_error {
+            worst_error = error;
             worst.integral = integral;
             worst.expected = n_dot_v;
             worst.worst_n_dot_v = n_dot_v;

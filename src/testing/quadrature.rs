@@ -110,16 +110,29 @@ pub fn cosine_weighted_hemisphere(v: DVec3, width: f64, order: usize) -> Vec<Nod
     let phi_scale = width * v.z.abs().max(1e-7) / theta_v.sin().max(width);
     // φ is periodic: grade about π and shift, so that the mirror azimuth is a panel centre.
     let phi = graded_breaks(PI, phi_scale, 0.0, 2.0 * PI);
+    // Each node's weight includes sin θ (the solid angle) and cos θ (n·l).
+    product_nodes(&theta, &phi, order, phi_mirror - PI, |st, ct| st * ct)
+}
+
+/// The product rule over panels `theta` × `phi` (φ shifted by `phi_shift`), each node's
+/// weight the product of the two rules' times `jacobian(sin θ, cos θ)`.
+fn product_nodes(
+    theta: &[f64],
+    phi: &[f64],
+    order: usize,
+    phi_shift: f64,
+    jacobian: impl Fn(f64, f64) -> f64,
+) -> Vec<Node> {
     let rule = gauss_legendre(order);
-    let (theta_nodes, phi_nodes) = (panel_nodes(&theta, &rule), panel_nodes(&phi, &rule));
+    let (theta_nodes, phi_nodes) = (panel_nodes(theta, &rule), panel_nodes(phi, &rule));
     let mut nodes = Vec::with_capacity(theta_nodes.len() * phi_nodes.len());
     for &(t, wt) in &theta_nodes {
         let (st, ct) = t.sin_cos();
         for &(p, wp) in &phi_nodes {
-            let p = p + phi_mirror - PI;
+            let p = p + phi_shift;
             nodes.push(Node {
                 direction: DVec3::new(st * p.cos(), st * p.sin(), ct),
-                weight: wt * wp * st * ct,
+                weight: wt * wp * jacobian(st, ct),
             });
         }
     }
@@ -142,17 +155,5 @@ pub fn hemisphere_of_half_vectors(width: f64, order: usize) -> Vec<Node> {
     theta.sort_by(f64::total_cmp);
     theta.dedup_by(|a, b| (*a - *b).abs() < 1e-15);
     let phi: Vec<f64> = (0..=8).map(|i| 2.0 * PI * i as f64 / 8.0).collect();
-    let rule = gauss_legendre(order);
-    let (theta_nodes, phi_nodes) = (panel_nodes(&theta, &rule), panel_nodes(&phi, &rule));
-    let mut nodes = Vec::with_capacity(theta_nodes.len() * phi_nodes.len());
-    for &(t, wt) in &theta_nodes {
-        let (st, ct) = t.sin_cos();
-        for &(p, wp) in &phi_nodes {
-            nodes.push(Node {
-                direction: DVec3::new(st * p.cos(), st * p.sin(), ct),
-                weight: wt * wp * st,
-            });
-        }
-    }
-    nodes
+    product_nodes(&theta, &phi, order, 0.0, |st, _| st)
 }

@@ -257,7 +257,7 @@ impl fmt::Display for ReciprocityReport {
             self.max_asymmetry, self.count, self.tolerance
         )?;
         if let Some((g, a, b)) = &self.worst {
-            write!(f, "; worst at {g}: f(v, l) = {a}, f(l, v) = {b}")?;
+            write!(f, "; worst at {g}: f(v, l) = {a:.9}, f(l, v) = {b:.9}")?;
         }
         Ok(())
     }
@@ -333,7 +333,7 @@ impl fmt::Display for ValuesReport {
             self.nonfinite, self.negative, self.count
         )?;
         if let Some((g, v)) = &self.worst {
-            write!(f, "; first at {g}: {v}")?;
+            write!(f, "; first at {g}: {v:.9}")?;
         }
         Ok(())
     }

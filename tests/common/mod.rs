@@ -1,47 +1,12 @@
-//! Test-only numerics: Gauss-Legendre quadrature, a hemisphere integrator in half-vector
-//! space, and naive f64 transcriptions of docs/SPEC.md's formulas. None of it calls refshade, so
-//! that the references are independent of the code under test.
+//! Test-only numerics: a hemisphere integrator, and naive f64 transcriptions of docs/SPEC.md's
+//! formulas. None of the formulas calls refshade, so that the references are independent of
+//! the code under test; the Gauss-Legendre rule is refshade::testing's, which tests/testing.rs
+//! proves exact on polynomials and closed-form lobes.
 #![allow(dead_code)]
 
 use std::f64::consts::PI;
 
-/// Gauss-Legendre nodes and weights on [-1, 1], by Newton's method on P_n.
-pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 0.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let step = p1 / dp;
-                x -= step;
-                if step.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
-
-/// ∫_a^b f over the given breakpoints, with an n-point Gauss-Legendre rule per panel.
-pub fn integrate_panels(breaks: &[f64], rule: &[(f64, f64)], mut f: impl FnMut(f64) -> f64) -> f64 {
-    breaks
-        .windows(2)
-        .map(|w| {
-            let (mid, half) = ((w[0] + w[1]) / 2.0, (w[1] - w[0]) / 2.0);
-            rule.iter()
-                .map(|(x, wt)| wt * half * f(mid + half * x))
-                .sum::<f64>()
-        })
-        .sum()
-}
+pub use refshade::testing::quadrature::{gauss_legendre, integrate_panels};
 
 /// Panel breakpoints in θ_h ∈ [0, π/2] concentrated where a GGX lobe of width α lives.
 pub fn theta_breaks(alpha: f64) -> Vec<f64> {
