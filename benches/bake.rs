@@ -1,20 +1,26 @@
 //! Benchmarks of the bakers: `cargo bench --bench bake`.
 //!
-//! The DFG LUT (128 × 128 at the default accuracy, both models) and the prefilter (a 256-texel
-//! cube, six levels, the default samples), in samples per second, and the ratio of the time
-//! taken to an arithmetic floor: samples × counted operations per sample over the machine's
-//! measured peak of scalar f64 adds and multiplies on every core.
+//! The DFG LUT (32², 128² and 512² by quadrature, 32² and 128² by Monte Carlo at the default
+//! samples, both models) and the prefilter (a 256-texel cube, six levels, the default
+//! samples), and the ratio of the time taken to an arithmetic floor: evaluations × counted
+//! operations per evaluation over the machine's measured peak of scalar f64 adds and
+//! multiplies on every core.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use refshade::env::{self, Source, PREFILTER_DEFAULT_SAMPLES};
 use refshade::ibl::DfgModel;
-use refshade::lut::{DfgLut, LUT_DEFAULT_SAMPLES};
+use refshade::lut::{
+    dfg_quadrature_nodes, DfgLut, LutMethod, LUT_DEFAULT_SAMPLES, LUT_QUADRATURE_ORDER,
+};
 
 /// Operations per DFG sample, counted in `ibl::dfg` and `importance_sample_ggx_visible`
 /// (adds, multiplies, compares; each sqrt, division, sine and cosine counted as one).
 const DFG_OPS_PER_SAMPLE: f64 = 90.0;
+/// Operations per quadrature node, counted in `lut::dfg_quadrature` (its sine and cosine as
+/// two, the height-correlated G2's two square roots and three divisions one each).
+const QUADRATURE_OPS_PER_NODE: f64 = 45.0;
 /// Operations per prefilter sample, counted in `env::prefilter`: the GGX sample and its
 /// frame (about 45), D and the mip choice (15), and two bilinear cube reads (about 130).
 const PREFILTER_OPS_PER_SAMPLE: f64 = 190.0;
@@ -49,18 +55,46 @@ fn main() {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
     for &model in DfgModel::ALL {
-        let start = Instant::now();
-        let lut = DfgLut::bake(model, 128, LUT_DEFAULT_SAMPLES, &|_| {}).unwrap();
-        let seconds = start.elapsed().as_secs_f64();
-        black_box(&lut);
-        let rate = (128.0 * 128.0 * LUT_DEFAULT_SAMPLES as f64) / seconds;
-        println!(
-            "LUT 128x128 {} x {} samples: {seconds:.2} s, {:.3e} samples/s, {:.1}x the arithmetic floor",
-            model.name(),
-            LUT_DEFAULT_SAMPLES,
-            rate,
-            peak / (rate * DFG_OPS_PER_SAMPLE)
-        );
+        for size in [32, 128, 512] {
+            let start = Instant::now();
+            let lut = DfgLut::bake(model, size, &|_| {}).unwrap();
+            let seconds = start.elapsed().as_secs_f64();
+            // Both orders of every texel: the result and the estimate one order lower.
+            let nodes: usize = (0..size * size)
+                .map(|t| {
+                    let (nv, r) = (
+                        DfgLut::centre(t % size, size),
+                        DfgLut::centre(t / size, size),
+                    );
+                    dfg_quadrature_nodes(nv, r, LUT_QUADRATURE_ORDER)
+                        + dfg_quadrature_nodes(nv, r, LUT_QUADRATURE_ORDER - 1)
+                })
+                .sum();
+            let worst = lut.estimated_error.iter().copied().fold(0.0, f64::max);
+            println!(
+                "LUT {size}x{size} {} by quadrature: {seconds:.3} s, {:.0} nodes per texel, estimated max error {worst:.1e}, {:.1}x the arithmetic floor",
+                model.name(),
+                nodes as f64 / (size * size) as f64,
+                seconds * peak / (nodes as f64 * QUADRATURE_OPS_PER_NODE)
+            );
+        }
+        for size in [32, 128] {
+            let method = LutMethod::MonteCarlo {
+                samples: LUT_DEFAULT_SAMPLES,
+            };
+            let start = Instant::now();
+            let lut = DfgLut::bake_with(model, size, method, &|_| {}).unwrap();
+            let seconds = start.elapsed().as_secs_f64();
+            black_box(&lut);
+            let rate = (size * size) as f64 * LUT_DEFAULT_SAMPLES as f64 / seconds;
+            println!(
+                "LUT {size}x{size} {} by Monte Carlo, {} samples: {seconds:.2} s, {:.3e} samples/s, {:.1}x the arithmetic floor",
+                model.name(),
+                LUT_DEFAULT_SAMPLES,
+                rate,
+                peak / (rate * DFG_OPS_PER_SAMPLE)
+            );
+        }
     }
     let cube = Source::Builtin.to_cube(256);
     let start = Instant::now();

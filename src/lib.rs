@@ -17,6 +17,7 @@ pub mod material;
 pub mod measure;
 pub mod normal;
 pub mod packages;
+pub mod quadrature;
 pub mod real;
 pub mod render;
 pub mod report;

@@ -4,10 +4,10 @@
 mod common;
 
 use refshade::ibl::DfgModel;
-use refshade::lut::{DfgLut, LUT_DEFAULT_SAMPLES};
+use refshade::lut::{DfgLut, LutMethod, LUT_DEFAULT_SAMPLES};
 
 fn bake(model: DfgModel, size: usize, samples: u32) -> DfgLut {
-    DfgLut::bake(model, size, samples, &|_| {}).unwrap()
+    DfgLut::bake_with(model, size, LutMethod::MonteCarlo { samples }, &|_| {}).unwrap()
 }
 
 #[test]
@@ -116,9 +116,11 @@ fn csv_export_has_specs_columns_and_round_trips() {
 
 #[test]
 fn bad_sizes_and_sample_counts_are_errors() {
-    assert!(DfgLut::bake(DfgModel::SchlickGgx, 0, 16, &|_| {}).is_err());
-    assert!(DfgLut::bake(DfgModel::SchlickGgx, 8, 0, &|_| {}).is_err());
-    assert!(DfgLut::bake(DfgModel::SchlickGgx, 100_000, 16, &|_| {}).is_err());
+    let mc = |samples| LutMethod::MonteCarlo { samples };
+    assert!(DfgLut::bake_with(DfgModel::SchlickGgx, 0, mc(16), &|_| {}).is_err());
+    assert!(DfgLut::bake_with(DfgModel::SchlickGgx, 8, mc(0), &|_| {}).is_err());
+    assert!(DfgLut::bake_with(DfgModel::SchlickGgx, 100_000, mc(16), &|_| {}).is_err());
+    assert!(DfgLut::bake(DfgModel::SchlickGgx, 0, &|_| {}).is_err());
 }
 
 #[test]
@@ -151,4 +153,53 @@ fn multiscatter_compensation_passes_the_white_furnace() {
         }
     }
     println!("white furnace with compensation: max |albedo − 1| = {worst:.2e}");
+}
+
+#[test]
+fn quadrature_lut_is_within_1e6_of_an_independent_quadrature() {
+    // A 128 × 128 LUT of each model against tests/common's quadrature in light directions (a
+    // different parameterisation, its own panels): every eighth texel in both axes, and every
+    // second texel of the grazing column i = 0 and of the smoothest row j = 0. The per-texel
+    // estimate bounds the measured error (up to the reference's own 1e-7).
+    let n = 128;
+    let mut texels: Vec<(usize, usize)> = (0..n / 8)
+        .flat_map(|j| (0..n / 8).map(move |i| (8 * i, 8 * j)))
+        .collect();
+    texels.extend((0..n / 2).flat_map(|k| [(0, 2 * k + 1), (2 * k + 1, 0)]));
+    texels.extend([(n - 1, n - 1), (0, n - 1), (n - 1, 0), (1, 1)]);
+    for (m, model) in DfgModel::ALL.iter().copied().enumerate() {
+        let lut = DfgLut::bake(model, n, &|_| {}).unwrap();
+        assert_eq!(lut.method, LutMethod::Quadrature);
+        let (mut worst, mut worst_estimate) = (0.0f64, 0.0f64);
+        for &(i, j) in &texels {
+            let (nv, r) = (DfgLut::centre(i, n), DfgLut::centre(j, n));
+            let (s, b) = common::dfg_quadrature(nv, r, m == 1);
+            let [scale, bias] = lut.get(i, j);
+            let err = (scale - s).abs().max((bias - b).abs());
+            let estimate = lut.estimated_error[j * n + i];
+            worst = worst.max(err);
+            assert!(
+                err <= 1e-6,
+                "{} ({i}, {j}) n·v {nv} r {r}: ({scale}, {bias}) vs ({s}, {b})",
+                model.name()
+            );
+            assert!(
+                err <= estimate + 1e-7,
+                "{} ({i}, {j}): error {err:.2e}, estimate {estimate:.2e}",
+                model.name()
+            );
+        }
+        worst_estimate =
+            worst_estimate.max(lut.estimated_error.iter().copied().fold(0.0, f64::max));
+        assert!(
+            worst_estimate <= 1e-5,
+            "{}: estimated {worst_estimate:.2e}",
+            model.name()
+        );
+        println!(
+            "{}: max error {worst:.2e} over {} texels, max estimate {worst_estimate:.2e} over all",
+            model.name(),
+            texels.len()
+        );
+    }
 }

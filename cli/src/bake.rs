@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use clap::Args;
 use refshade::ibl::DfgModel;
-use refshade::lut::{DfgLut, LUT_DEFAULT_SAMPLES};
+use refshade::lut::{DfgLut, LutMethod, LUT_DEFAULT_SAMPLES};
 
 use crate::CliError;
 
@@ -18,9 +18,13 @@ pub struct LutArgs {
     /// Texels per side.
     #[arg(long, default_value_t = 128)]
     size: usize,
-    /// Samples per texel.
-    #[arg(long, default_value_t = LUT_DEFAULT_SAMPLES)]
-    samples: u32,
+    /// How to bake: quadrature (deterministic, within 1e-7 of the integral) or monte-carlo
+    /// (--samples per texel, for comparison).
+    #[arg(long, default_value = "quadrature")]
+    method: String,
+    /// Samples per texel of --method monte-carlo (default 32768).
+    #[arg(long)]
+    samples: Option<u32>,
     /// The output file; its extension picks the format: .csv, .exr or .png.
     #[arg(long)]
     out: PathBuf,
@@ -55,12 +59,23 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
             args.out.display()
         )));
     }
-    let lut = DfgLut::bake(
-        model,
-        args.size,
-        args.samples,
-        &progress(args.size, "lut rows"),
-    )?;
+    let method = match (args.method.as_str(), args.samples) {
+        ("quadrature", None) => LutMethod::Quadrature,
+        ("quadrature", Some(_)) => {
+            return Err(CliError::Usage(
+                "--samples is for --method monte-carlo; quadrature takes none".into(),
+            ))
+        }
+        ("monte-carlo", samples) => LutMethod::MonteCarlo {
+            samples: samples.unwrap_or(LUT_DEFAULT_SAMPLES),
+        },
+        (other, _) => {
+            return Err(CliError::Usage(format!(
+                "unknown --method '{other}'; expected quadrature or monte-carlo"
+            )))
+        }
+    };
+    let lut = DfgLut::bake_with(model, args.size, method, &progress(args.size, "lut rows"))?;
     let n = lut.size as u32;
     let written = match format.as_str() {
         "csv" => std::fs::write(&args.out, lut.to_csv()).map_err(|e| e.to_string()),

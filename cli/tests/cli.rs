@@ -254,23 +254,27 @@ fn help_and_version_exit_0() {
 fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
     let dir = std::env::temp_dir().join(format!("refshade-lut-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (model, ext) in [
-        ("schlick-ggx", "csv"),
-        ("height-correlated", "exr"),
-        ("schlick-ggx", "png"),
+    for (model, ext, method) in [
+        (
+            "schlick-ggx",
+            "csv",
+            &["--method", "monte-carlo", "--samples", "256"][..],
+        ),
+        ("height-correlated", "exr", &[][..]),
+        ("schlick-ggx", "png", &["--method", "quadrature"][..]),
     ] {
         let path = dir.join(format!("lut.{ext}"));
-        let out = refshade(&[
+        let mut args = vec![
             "lut",
             "--model",
             model,
             "--size",
             "8",
-            "--samples",
-            "256",
             "--out",
             path.to_str().unwrap(),
-        ]);
+        ];
+        args.extend_from_slice(method);
+        let out = refshade(&args);
         assert!(
             out.status.success(),
             "{ext}: {}",
@@ -306,8 +310,24 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
             "LUT size must be in [1, 4096]",
         ),
         (
-            &["lut", "--samples", "0", "--out", "x.csv"],
+            &[
+                "lut",
+                "--method",
+                "monte-carlo",
+                "--samples",
+                "0",
+                "--out",
+                "x.csv",
+            ],
             "samples must be in",
+        ),
+        (
+            &["lut", "--samples", "64", "--out", "x.csv"],
+            "--samples is for --method monte-carlo",
+        ),
+        (
+            &["lut", "--method", "gauss", "--out", "x.csv"],
+            "unknown --method 'gauss'",
         ),
     ];
     for (args, expected) in bad {

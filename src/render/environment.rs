@@ -17,10 +17,8 @@ pub struct EnvironmentSettings {
     pub samples: u32,
     /// The DFG model of the LUT.
     pub lut_model: DfgModel,
-    /// LUT side.
+    /// LUT side (baked by quadrature).
     pub lut_size: usize,
-    /// Samples per LUT texel.
-    pub lut_samples: u32,
 }
 
 impl Default for EnvironmentSettings {
@@ -31,7 +29,6 @@ impl Default for EnvironmentSettings {
             samples: env::PREFILTER_DEFAULT_SAMPLES,
             lut_model: DfgModel::SchlickGgx,
             lut_size: 32,
-            lut_samples: 4096,
         }
     }
 }
@@ -85,13 +82,8 @@ pub fn prepare_environment(
         texels.extend(e.pixels.iter().map(|p| [p[0], p[1], p[2], 0.0]));
     }
     let sh = env::project_sh9(&cube);
-    let lut = DfgLut::bake(
-        settings.lut_model,
-        settings.lut_size,
-        settings.lut_samples,
-        &|_| {},
-    )
-    .map_err(RenderError::Lut)?;
+    let lut =
+        DfgLut::bake(settings.lut_model, settings.lut_size, &|_| {}).map_err(RenderError::Lut)?;
     Ok(Environment {
         levels,
         texels,

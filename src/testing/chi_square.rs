@@ -19,9 +19,9 @@ const MIN_EXPECTED: f64 = 5.0;
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChiSquare {
     /// Bins in θ ∈ [0, π], at equal probability of the stated density's θ marginal, so that
-    /// a narrow lobe is resolved as finely as a wide one.
+    /// a narrow lobe is resolved as finely as a wide one; 1 to 256 (others are clamped).
     pub theta_bins: usize,
-    /// Bins in φ ∈ [0, 2π), uniform.
+    /// Bins in φ ∈ [0, 2π), uniform; 1 to 256 (others are clamped).
     pub phi_bins: usize,
     /// Samples drawn.
     pub samples: u64,
@@ -97,7 +97,7 @@ impl ChiSquare {
         mut sample: impl FnMut(DVec2) -> DVec3,
         pdf: impl Fn(DVec3) -> f64,
     ) -> ChiSquareReport {
-        let (tb, pb) = (self.theta_bins.max(1), self.phi_bins.max(1));
+        let (tb, pb) = (self.theta_bins.clamp(1, 256), self.phi_bins.clamp(1, 256));
         let theta_edges = equal_probability_edges(&pdf, tb);
         let tb = theta_edges.len() - 1;
         let phi_edges: Vec<f64> = (0..=pb).map(|i| 2.0 * PI * i as f64 / pb as f64).collect();

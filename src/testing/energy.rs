@@ -25,14 +25,14 @@ pub const DEFAULT_LOBE_WIDTH: f64 =
 /// incidence to n·v = `min_n_dot_v`, in the plane y = 0 of the local frame (n = +Z).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Furnace {
-    /// How many view directions (at θ_v evenly spaced); at least 1.
+    /// How many view directions (at θ_v evenly spaced), 1 to 1,024 (others are clamped).
     pub view_angles: usize,
-    /// The most grazing view's n·v, in `(0, 1]`.
+    /// The most grazing view's n·v, in `(0, 1]` (clamped to at least 1e-6; NaN is 0.01).
     pub min_n_dot_v: f64,
     /// The narrowest lobe the BRDF can have (GGX α): the quadrature resolves lobes this
     /// narrow about the mirror direction. Wider is cheaper, narrower is finer.
     pub width: f64,
-    /// Gauss-Legendre points per panel and angle.
+    /// Gauss-Legendre points per panel and angle, 1 to 64 (others are clamped).
     pub order: usize,
     /// The albedo may exceed 1 by this much (it must be at least the quadrature error).
     pub tolerance: f64,
@@ -94,8 +94,13 @@ impl Furnace {
 
     /// The view directions, normal incidence first.
     pub fn views(&self) -> Vec<DVec3> {
-        let n = self.view_angles.max(1);
-        let theta_max = self.min_n_dot_v.clamp(1e-6, 1.0).acos();
+        let n = self.view_angles.clamp(1, 1024);
+        let min = if self.min_n_dot_v.is_nan() {
+            0.01
+        } else {
+            self.min_n_dot_v
+        };
+        let theta_max = min.clamp(1e-6, 1.0).acos();
         (0..n)
             .map(|i| {
                 let t = if n == 1 {
@@ -110,7 +115,7 @@ impl Furnace {
 
     /// The quadrature nodes (directions l and weights including n·l) for the view `v`.
     pub fn nodes(&self, v: DVec3) -> Vec<Node> {
-        cosine_weighted_hemisphere(v, self.width, self.order.max(1))
+        cosine_weighted_hemisphere(v, self.width, self.order.clamp(1, 64))
     }
 
     /// Runs the furnace on `brdf(v, l)` (local frame, n = +Z; both unit, both above the

@@ -183,7 +183,7 @@ pub struct Reciprocity {
     /// Pairs have n·v and n·l at least this (0: grazing ones included). A BRDF that clamps
     /// one cosine away from 0 and not the other is not reciprocal below its clamp.
     pub min_cosine: f64,
-    /// Pairs compared.
+    /// Pairs compared, at most 2²⁴ (more are clamped).
     pub count: usize,
     /// The seed of the pairs.
     pub seed: u64,
@@ -220,7 +220,7 @@ impl Reciprocity {
 
     /// The pairs compared.
     pub fn pairs(&self) -> Vec<(DVec3, DVec3)> {
-        pairs(self.count, self.seed, self.min_cosine)
+        pairs(self.count.min(1 << 24), self.seed, self.min_cosine)
     }
 
     /// Compares `brdf(v, l)` with `brdf(l, v)` (local frame, n = +Z).

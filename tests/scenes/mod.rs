@@ -15,7 +15,6 @@ pub fn small_env(source: &Source) -> Environment {
         size: 32,
         levels: 5,
         samples: 64,
-        lut_samples: 1024,
         ..EnvironmentSettings::default()
     };
     prepare_environment(source, &settings).unwrap()

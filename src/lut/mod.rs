@@ -1,17 +1,38 @@
 //! The split-sum DFG lookup table in docs/SPEC.md's layout, baked on the CPU in parallel.
 //!
 //! Texel (i, j) holds (scale, bias) at n·v = (i + 0.5)/N (columns) and perceptual roughness
-//! (j + 0.5)/N (rows; row 0 is roughness ≈ 0). Each texel is [`dfg`] in `f64` with
-//! visible-normal importance sampling at a half-cell-shifted Hammersley set: its weights are
-//! bounded by 1, so grazing texels converge as fast as the rest. At the default
-//! [`LUT_DEFAULT_SAMPLES`] every texel tested lies within 1e-4 of the quadrature integral
-//! (tests/lut.rs; the error falls about as N^-0.8, set by the horizon's kink in the integrand).
+//! (j + 0.5)/N (rows; row 0 is roughness ≈ 0). By default each texel is
+//! [`dfg_quadrature`]: deterministic Gauss-Legendre quadrature in half-vector space with the
+//! horizon as a panel edge, within 1e-7 of an independent quadrature (tests/lut.rs), with a
+//! per-texel error estimate from a second, lower order. [`LutMethod::MonteCarlo`] keeps the
+//! Monte Carlo baker ([`dfg`] in `f64`, visible-normal sampling at a half-cell-shifted
+//! Hammersley set) for comparison: at [`LUT_DEFAULT_SAMPLES`] every texel tested lies within
+//! 1e-4, its error falling about as N^-0.8, set by the horizon's kink in its integrand.
 
 use crate::ibl::{dfg, DfgModel, MAX_SAMPLES};
 use crate::real::Roughness;
 
-/// Samples per texel by default: 32768 keeps every texel within 1e-4 with a margin of 2.
+mod quadrature;
+pub use quadrature::{dfg_quadrature, dfg_quadrature_nodes, LUT_QUADRATURE_ORDER};
+
+/// Samples per texel of the Monte Carlo baker by default: 32768 keeps every texel within
+/// 1e-4 with a margin of 2.
 pub const LUT_DEFAULT_SAMPLES: u32 = 32768;
+
+/// The points per panel of the baker's error estimate: one below [`LUT_QUADRATURE_ORDER`].
+const ESTIMATE_ORDER: usize = LUT_QUADRATURE_ORDER - 1;
+
+/// How a LUT is baked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LutMethod {
+    /// Deterministic quadrature ([`dfg_quadrature`] at [`LUT_QUADRATURE_ORDER`]).
+    Quadrature,
+    /// Monte Carlo with this many visible-normal samples per texel ([`dfg`]).
+    MonteCarlo {
+        /// Samples per texel, 1 to 2²⁴.
+        samples: u32,
+    },
+}
 
 /// The largest LUT side the baker accepts.
 pub const LUT_MAX_SIZE: usize = 4096;
@@ -36,6 +57,9 @@ impl core::fmt::Display for LutError {
 
 impl std::error::Error for LutError {}
 
+/// One baked texel: (scale, bias) and its error estimate.
+type Texel = ([f64; 2], f64);
+
 /// A baked DFG LUT.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DfgLut {
@@ -43,10 +67,14 @@ pub struct DfgLut {
     pub size: usize,
     /// The geometry model.
     pub model: DfgModel,
-    /// Samples per texel.
-    pub samples: u32,
+    /// How it was baked.
+    pub method: LutMethod,
     /// (scale, bias) per texel, row-major: index j · size + i.
     pub texels: Vec<[f64; 2]>,
+    /// Per texel, for [`LutMethod::Quadrature`], the larger difference of scale and bias from
+    /// the same rule one order lower: an upper bound on the error in practice (the lower
+    /// order's own error is about 20 times the baker's); empty for Monte Carlo.
+    pub estimated_error: Vec<f64>,
 }
 
 impl DfgLut {
@@ -55,26 +83,51 @@ impl DfgLut {
         (i as f64 + 0.5) / size as f64
     }
 
-    /// Bakes the LUT on every available core. `progress` is called with the number of rows
-    /// finished so far, from the baking threads.
+    /// Bakes the LUT by quadrature on every available core. `progress` is called with the
+    /// number of rows finished so far, from the baking threads.
     pub fn bake(
         model: DfgModel,
         size: usize,
-        samples: u32,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<DfgLut, LutError> {
+        DfgLut::bake_with(model, size, LutMethod::Quadrature, progress)
+    }
+
+    /// Bakes the LUT by `method` on every available core.
+    pub fn bake_with(
+        model: DfgModel,
+        size: usize,
+        method: LutMethod,
         progress: &(dyn Fn(usize) + Sync),
     ) -> Result<DfgLut, LutError> {
         if size == 0 || size > LUT_MAX_SIZE {
             return Err(LutError::Size(size));
         }
-        if samples == 0 || samples > MAX_SAMPLES {
-            return Err(LutError::Samples(samples));
+        if let LutMethod::MonteCarlo { samples } = method {
+            if samples == 0 || samples > MAX_SAMPLES {
+                return Err(LutError::Samples(samples));
+            }
         }
+        // One texel: (scale, bias) and the error estimate.
+        let texel = |nv: f64, r: f64| -> ([f64; 2], f64) {
+            match method {
+                LutMethod::Quadrature => {
+                    let v = dfg_quadrature(nv, r, model, LUT_QUADRATURE_ORDER);
+                    let low = dfg_quadrature(nv, r, model, ESTIMATE_ORDER);
+                    (v, (v[0] - low[0]).abs().max((v[1] - low[1]).abs()))
+                }
+                LutMethod::MonteCarlo { samples } => {
+                    let v = dfg::<f64>(nv, Roughness(r), model, samples);
+                    ([v.x, v.y], 0.0)
+                }
+            }
+        };
         let done = std::sync::atomic::AtomicUsize::new(0);
         let next = std::sync::atomic::AtomicUsize::new(0);
         let threads = std::thread::available_parallelism()
             .map_or(1, |n| n.get())
             .min(size);
-        let mut rows: Vec<(usize, Vec<[f64; 2]>)> = std::thread::scope(|scope| {
+        let mut rows: Vec<(usize, Vec<Texel>)> = std::thread::scope(|scope| {
             let workers: Vec<_> = (0..threads)
                 .map(|_| {
                     scope.spawn(|| {
@@ -84,13 +137,9 @@ impl DfgLut {
                             if j >= size {
                                 break;
                             }
-                            let r = Roughness(Self::centre(j, size));
-                            let row: Vec<[f64; 2]> = (0..size)
-                                .map(|i| {
-                                    let v = dfg::<f64>(Self::centre(i, size), r, model, samples);
-                                    [v.x, v.y]
-                                })
-                                .collect();
+                            let r = Self::centre(j, size);
+                            let row: Vec<Texel> =
+                                (0..size).map(|i| texel(Self::centre(i, size), r)).collect();
                             mine.push((j, row));
                             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
                         }
@@ -104,11 +153,17 @@ impl DfgLut {
                 .collect()
         });
         rows.sort_by_key(|(j, _)| *j);
+        let (texels, estimated_error): (Vec<[f64; 2]>, Vec<f64>) =
+            rows.into_iter().flat_map(|(_, r)| r).unzip();
         Ok(DfgLut {
             size,
             model,
-            samples,
-            texels: rows.into_iter().flat_map(|(_, r)| r).collect(),
+            method,
+            texels,
+            estimated_error: match method {
+                LutMethod::Quadrature => estimated_error,
+                LutMethod::MonteCarlo { .. } => Vec::new(),
+            },
         })
     }
 
