@@ -56,9 +56,17 @@ fn main() {
     );
     for &model in DfgModel::ALL {
         for size in [32, 128, 512] {
-            let start = Instant::now();
-            let lut = DfgLut::bake(model, size, &|_| {}).unwrap();
-            let seconds = start.elapsed().as_secs_f64();
+            // The median of five bakes (one of the largest), against this machine's noise.
+            let mut times = Vec::new();
+            let mut lut = None;
+            for _ in 0..if size > 128 { 1 } else { 5 } {
+                let start = Instant::now();
+                lut = Some(DfgLut::bake(model, size, &|_| {}).unwrap());
+                times.push(start.elapsed().as_secs_f64());
+            }
+            times.sort_by(f64::total_cmp);
+            let seconds = times[times.len() / 2];
+            let lut = lut.expect("one bake at least");
             // Both orders of every texel: the result and the estimate one order lower.
             let nodes: usize = (0..size * size)
                 .map(|t| {

@@ -5,9 +5,10 @@
 //! l = 2 (v·h) h − v lies above the horizon, F_c = (1 − v·h)⁵. For v = (sin θ_v, 0, cos θ_v)
 //! and h at (θ, φ), n·l = R cos(2θ − β) with β = atan2(sin θ_v cos φ, cos θ_v), so the horizon
 //! is the curve θ*(φ) = (β(φ) + π/2) / 2, taken as the end of every θ integral: the kink of the
-//! integrand is a panel edge, not something to resolve. The θ panels double from α/8 out (the
-//! lobe of width α), and the φ panels from the point φ = π/2 where, for a grazing view, θ*
-//! falls from near π/2 to near 0 over a width cos θ_v / sin θ_v.
+//! integrand is a panel edge, not something to resolve. The θ panels double from α/4 out (the
+//! lobe of width α) and from n·v / (16 R) in from θ* (where G2 falls to 0), and the φ panels
+//! from π/2, where, for a grazing view, θ* falls from near π/2 to near 0 over a width
+//! cos θ_v / sin θ_v.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -25,7 +26,8 @@ fn phi_nodes(n_dot_v: f64, rule: &[(f64, f64)]) -> Vec<(f64, f64)> {
     } else {
         1.0
     };
-    panel_nodes(&graded_breaks(FRAC_PI_2, scale, 0.0, PI), rule)
+    // The first panels are scale / 4 wide (graded_breaks starts at an eighth of its scale).
+    panel_nodes(&graded_breaks(FRAC_PI_2, 2.0 * scale, 0.0, PI), rule)
 }
 
 /// θ breaks on [0, θ*]: doubling from α/8 out (the lobe) and from `end_width` / 8 in from θ*
@@ -67,56 +69,79 @@ pub fn dfg_quadrature(n_dot_v: f64, roughness: f64, model: DfgModel, order: usiz
     let k = r * r / 2.0;
     let sin_v = (1.0 - nv * nv).max(0.0).sqrt();
     let rule = gauss_legendre(order.clamp(1, 64));
+    match model {
+        DfgModel::SchlickGgx => {
+            // G2 = G1(n·v) G1(n·l), the first constant over the texel; as a fraction.
+            let g1_v = nv / (nv * (1.0 - k) + k);
+            integrate(nv, sin_v, alpha, k, &rule, |x| {
+                (g1_v * x, x * (1.0 - k) + k)
+            })
+        }
+        DfgModel::HeightCorrelated => {
+            // G2 = 1 / (1 + Λ(n·v) + Λ(n·l)), Λ(x) = t / (2 (1 + √(1 + t))) with
+            // t = α² (1 − x²) / x² (the form without the cancellation of (√(1 + t) − 1) / 2).
+            // With q = x + √(x² + α² (1 − x²)) = x (1 + √(1 + t)), Λ(x) = α² (1 − x²) / (2 q x),
+            // so G2 = 2 q x / (2 A q x + α² (1 − x²)), A = 1 + Λ(n·v): one root, no division.
+            let lambda_v = {
+                let t = a2 * (1.0 - nv * nv) / (nv * nv);
+                t / (2.0 * (1.0 + (1.0 + t).sqrt()))
+            };
+            let a = 1.0 + lambda_v;
+            integrate(nv, sin_v, alpha, k, &rule, |x| {
+                let q = x + (x * x + a2 * (1.0 - x * x)).sqrt();
+                let two_qx = 2.0 * q * x;
+                (two_qx, a * two_qx + a2 * (1.0 - x * x))
+            })
+        }
+    }
+}
+
+/// The split-sum integrals of a view with the geometry term G2(n·l) given as a fraction
+/// (numerator, denominator), so that each node divides once.
+fn integrate(
+    nv: f64,
+    sin_v: f64,
+    alpha: f64,
+    k: f64,
+    rule: &[(f64, f64)],
+    g2: impl Fn(f64) -> (f64, f64),
+) -> [f64; 2] {
+    let a2 = alpha * alpha;
+    // D's α² / π and the 1 / (n·v), outside the sums.
+    let constant = a2 / (PI * nv);
     let (mut scale, mut bias) = (0.0, 0.0);
     let mut breaks = Vec::with_capacity(64);
-    for (phi, w_phi) in phi_nodes(nv, &rule) {
-        let (sin_phi, cos_phi) = phi.sin_cos();
+    for (phi, w_phi) in phi_nodes(nv, rule) {
+        let cos_phi = phi.cos();
         let end = ((sin_v * cos_phi).atan2(nv) + FRAC_PI_2) / 2.0;
         // n·l ≈ 2R (θ* − θ) near the end, R = √(sin²θ_v cos²φ + cos²θ_v).
         let reach = 2.0 * (sin_v * sin_v * cos_phi * cos_phi + nv * nv).sqrt();
         theta_breaks(alpha, end, nv.min(k.max(nv)) / reach.max(1e-9), &mut breaks);
         let (mut s_phi, mut b_phi) = (0.0, 0.0);
-        let nodes = breaks.windows(2).flat_map(|w| {
+        for w in breaks.windows(2) {
             let (mid, half) = ((w[0] + w[1]) / 2.0, (w[1] - w[0]) / 2.0);
-            rule.iter()
-                .map(move |(x, weight)| (mid + half * x, weight * half))
-        });
-        for (theta, w_theta) in nodes {
-            let (sin_t, cos_t) = theta.sin_cos();
-            let v_dot_h = sin_v * sin_t * cos_phi + nv * cos_t;
-            let n_dot_l = 2.0 * v_dot_h * cos_t - nv;
-            if n_dot_l <= 0.0 || v_dot_h <= 0.0 {
-                continue;
-            }
-            // D(h) sin θ, with the denominator as a sum of non-negative terms.
-            let d = {
+            for &(x, weight) in rule {
+                let (sin_t, cos_t) = (mid + half * x).sin_cos();
+                let v_dot_h = sin_v * sin_t * cos_phi + nv * cos_t;
+                let n_dot_l = 2.0 * v_dot_h * cos_t - nv;
+                if n_dot_l <= 0.0 || v_dot_h <= 0.0 {
+                    continue;
+                }
+                // D(h) sin θ / (α² / π), its denominator a sum of non-negative terms.
                 let t = sin_t * sin_t + cos_t * cos_t * a2;
-                a2 / (PI * t * t)
-            };
-            let g2 = match model {
-                DfgModel::SchlickGgx => {
-                    let g1 = |x: f64| x / (x * (1.0 - k) + k);
-                    g1(nv) * g1(n_dot_l)
-                }
-                DfgModel::HeightCorrelated => {
-                    let lambda = |x: f64| {
-                        let t = a2 * (1.0 - x * x) / (x * x);
-                        t / (2.0 * (1.0 + (1.0 + t).sqrt()))
-                    };
-                    1.0 / (1.0 + lambda(nv) + lambda(n_dot_l))
-                }
-            };
-            let w = w_theta * d * sin_t * g2 * v_dot_h / nv;
-            let fc = (1.0 - v_dot_h).powi(5);
-            s_phi += w * (1.0 - fc);
-            b_phi += w * fc;
+                let (g_num, g_den) = g2(n_dot_l);
+                let w = weight * half * sin_t * v_dot_h * g_num / (t * t * g_den);
+                let c = 1.0 - v_dot_h;
+                let fc = (c * c) * (c * c) * c;
+                s_phi += w * (1.0 - fc);
+                b_phi += w * fc;
+            }
         }
-        // sin φ is unused: the integrand is even in φ, and [0, π] is doubled.
-        let _ = sin_phi;
+        // The integrand is even in φ: [0, π] is doubled.
         scale += w_phi * s_phi;
         bias += w_phi * b_phi;
     }
-    [2.0 * scale, 2.0 * bias]
+    [2.0 * constant * scale, 2.0 * constant * bias]
 }
 
 /// The integrand evaluations [`dfg_quadrature`] makes for one texel (what the benchmark
