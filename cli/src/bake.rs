@@ -25,6 +25,9 @@ pub struct LutArgs {
     /// Samples per texel of --method monte-carlo (default 32768).
     #[arg(long)]
     samples: Option<u32>,
+    /// Bake on a GPU with the library's WGSL `dfg` (Monte Carlo; --samples per texel).
+    #[arg(long)]
+    gpu: bool,
     /// The output file; its extension picks the format: .csv, .exr or .png.
     #[arg(long)]
     out: PathBuf,
@@ -60,6 +63,11 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
         )));
     }
     let method = match (args.method.as_str(), args.samples) {
+        ("quadrature", _) if args.gpu => {
+            return Err(CliError::Usage(
+                "--gpu bakes by Monte Carlo: add --method monte-carlo".into(),
+            ))
+        }
         ("quadrature", None) => LutMethod::Quadrature,
         ("quadrature", Some(_)) => {
             return Err(CliError::Usage(
@@ -75,7 +83,22 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
             )))
         }
     };
-    let lut = DfgLut::bake_with(model, args.size, method, &progress(args.size, "lut rows"))?;
+    let lut = match method {
+        LutMethod::MonteCarlo { samples } if args.gpu => {
+            // The request is checked before an adapter is looked for.
+            if args.size == 0 || args.size > refshade::lut::LUT_MAX_SIZE {
+                return Err(refshade::lut::LutError::Size(args.size).into());
+            }
+            if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
+                return Err(refshade::lut::LutError::Samples(samples).into());
+            }
+            let gpu =
+                crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string()))?;
+            gpu.bake_lut(model, args.size, samples)
+                .map_err(|e| CliError::Gpu(e.to_string()))?
+        }
+        _ => DfgLut::bake_with(model, args.size, method, &progress(args.size, "lut rows"))?,
+    };
     let n = lut.size as u32;
     let written = match format.as_str() {
         "csv" => std::fs::write(&args.out, lut.to_csv()).map_err(|e| e.to_string()),

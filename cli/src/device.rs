@@ -64,6 +64,15 @@ mod nogpu {
             match *self {}
         }
 
+        pub fn bake_lut(
+            &self,
+            _: refshade::ibl::DfgModel,
+            _: usize,
+            _: u32,
+        ) -> Result<refshade::lut::DfgLut, NoGpu> {
+            match *self {}
+        }
+
         pub fn render(
             &self,
             _: &Scene,

@@ -329,6 +329,23 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
             &["lut", "--method", "gauss", "--out", "x.csv"],
             "unknown --method 'gauss'",
         ),
+        (
+            &["lut", "--gpu", "--out", "x.csv"],
+            "--gpu bakes by Monte Carlo",
+        ),
+        (
+            &[
+                "lut",
+                "--gpu",
+                "--method",
+                "monte-carlo",
+                "--size",
+                "0",
+                "--out",
+                "x.csv",
+            ],
+            "LUT size must be in [1, 4096]",
+        ),
     ];
     for (args, expected) in bad {
         let out = refshade(args);

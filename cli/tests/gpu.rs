@@ -334,3 +334,27 @@ fn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {{
         assert!(worst < 5e-5, "green {green}: {worst:e}");
     }
 }
+
+#[test]
+fn the_gpu_lut_bake_matches_the_cpu_quadrature_within_its_monte_carlo_bound() {
+    // The WGSL dfg at 4,096 samples per texel on the GPU against the CPU quadrature (within
+    // 1e-7 of the integral): the difference is the Monte Carlo error at that count (about
+    // 2e-4 by the N^-0.8 law from 4.4e-5 at 32,768) plus f32 rounding. Bound: 5e-4.
+    use refshade::ibl::DfgModel;
+    use refshade::lut::DfgLut;
+    let Some(gpu) = adapter() else { return };
+    for &model in DfgModel::ALL {
+        let on_gpu = gpu.bake_lut(model, 32, 4096).unwrap();
+        let on_cpu = DfgLut::bake(model, 32, &|_| {}).unwrap();
+        let worst = on_gpu
+            .texels
+            .iter()
+            .zip(&on_cpu.texels)
+            .map(|(g, c)| (g[0] - c[0]).abs().max((g[1] - c[1]).abs()))
+            .fold(0.0, f64::max);
+        println!("{}: GPU LUT max |difference| {worst:.2e}", model.name());
+        assert!(worst < 5e-4, "{}: {worst:.2e}", model.name());
+    }
+    assert!(gpu.bake_lut(DfgModel::SchlickGgx, 0, 16).is_err());
+    assert!(gpu.bake_lut(DfgModel::SchlickGgx, 8, 0).is_err());
+}

@@ -18,6 +18,7 @@ pub use crate::wrapper::{
     compute_wrapper, fragment_wrapper, literal_wrapper, Signature, FULL_SCREEN_VERTEX,
     HARNESS_PREFIX,
 };
+pub use bake::GpuBakeError;
 pub use custom::{Against, Custom, Reference, PROBE};
 /// naga's shader stages, for [`Language::Glsl`].
 pub use naga::ShaderStage;
@@ -26,6 +27,7 @@ pub use source::Language;
 /// wgpu's set of backends, re-exported so that a caller can name one without depending on wgpu.
 pub use wgpu::Backends;
 
+mod bake;
 mod blend;
 mod check;
 mod custom;
