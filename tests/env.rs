@@ -282,3 +282,13 @@ fn bad_files_give_typed_errors_that_name_them() {
     ));
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn prefiltering_in_place_gives_the_same_levels() {
+    let cube = Source::Builtin.to_cube(16);
+    let borrowed = env::prefilter(&cube, 4, 32, &|_| {}).unwrap();
+    let owned = env::prefilter_owned(cube.clone(), 4, 32, &|_| {}).unwrap();
+    assert!(borrowed == owned);
+    assert!(owned[0] == cube);
+    assert!(env::prefilter_owned(cube, 0, 32, &|_| {}).is_err());
+}

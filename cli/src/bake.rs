@@ -178,8 +178,8 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
     let env = source(&args.env)?;
     let cube = env.to_cube(args.size);
     let total = refshade::env::prefilter_texels(args.size, args.levels);
-    let levels = refshade::env::prefilter(
-        &cube,
+    let levels = refshade::env::prefilter_owned(
+        cube,
         args.levels,
         args.samples,
         &progress(total, "prefiltered texels"),

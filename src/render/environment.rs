@@ -69,7 +69,7 @@ pub fn prepare_environment(
         return Err(RenderError::EnvironmentSize(settings.size));
     }
     let cube = source.to_cube(settings.size);
-    let cubes = env::prefilter(&cube, settings.levels, settings.samples, &|_| {})
+    let cubes = env::prefilter_owned(cube, settings.levels, settings.samples, &|_| {})
         .map_err(RenderError::Env)?;
     let (mut levels, mut texels) = (Vec::new(), Vec::new());
     for c in &cubes {
@@ -81,7 +81,7 @@ pub fn prepare_environment(
         });
         texels.extend(e.pixels.iter().map(|p| [p[0], p[1], p[2], 0.0]));
     }
-    let sh = env::project_sh9(&cube);
+    let sh = env::project_sh9(&cubes[0]);
     let lut =
         DfgLut::bake(settings.lut_model, settings.lut_size, &|_| {}).map_err(RenderError::Lut)?;
     Ok(Environment {
