@@ -482,10 +482,17 @@ pub fn prefilter(
     samples: u32,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Cube>, EnvError> {
+    // The request is checked before the environment is copied.
+    check_levels(levels, samples)?;
+    prefilter_owned(env.clone(), levels, samples, progress)
+}
+
+/// 1 to 16 levels and at least one sample.
+fn check_levels(levels: usize, samples: u32) -> Result<(), EnvError> {
     if levels == 0 || levels > 16 || samples == 0 {
         return Err(EnvError::Levels { levels, samples });
     }
-    prefilter_owned(env.clone(), levels, samples, progress)
+    Ok(())
 }
 
 /// [`prefilter`] of an environment it takes: the environment becomes level 0 of the result
@@ -497,9 +504,7 @@ pub fn prefilter_owned(
     samples: u32,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Cube>, EnvError> {
-    if levels == 0 || levels > 16 || samples == 0 {
-        return Err(EnvError::Levels { levels, samples });
-    }
+    check_levels(levels, samples)?;
     let mut coarser: Vec<Cube> = Vec::new();
     while coarser.last().unwrap_or(&env).size > 1 {
         let next = coarser.last().unwrap_or(&env).downsample();
