@@ -30,8 +30,8 @@ fn phi_nodes(n_dot_v: f64, rule: &[(f64, f64)]) -> Vec<(f64, f64)> {
     panel_nodes(&graded_breaks(FRAC_PI_2, 2.0 * scale, 0.0, PI), rule)
 }
 
-/// θ breaks on [0, θ*]: doubling from α/8 out (the lobe) and from `end_width` / 8 in from θ*
-/// (where G2 falls to 0 at the horizon over a width set by n·v and k).
+/// θ breaks on [0, θ*]: doubling from α/4 out (the lobe) and from `end_width` / 8 in from θ*
+/// (where G2 falls to 0 at the horizon over a width set by n·v).
 fn theta_breaks(alpha: f64, end: f64, end_width: f64, out: &mut Vec<f64>) {
     out.clear();
     out.push(0.0);
@@ -47,35 +47,54 @@ fn theta_breaks(alpha: f64, end: f64, end_width: f64, out: &mut Vec<f64>) {
     }
     out.push(end);
     out.sort_by(f64::total_cmp);
-    // Merge breaks closer than a tenth of their panel's neighbour: the two gradings meet.
-    let mut kept: Vec<f64> = Vec::with_capacity(out.len());
-    for &b in out.iter() {
-        match kept.last() {
-            Some(&last) if b - last < 1e-12 => {}
-            _ => kept.push(b),
+    // Where the two gradings meet, breaks closer than 1e-12 are one.
+    out.dedup_by(|b, last| *b - *last < 1e-12);
+}
+
+/// A texel's view and lobe: n·v (clamped to ≥ 1e-4, as the Monte Carlo [`crate::ibl::dfg`]
+/// does), sin θ_v, α = r² (floored as `d_ggx` floors it) and k = r²/2.
+struct View {
+    nv: f64,
+    sin_v: f64,
+    alpha: f64,
+    k: f64,
+}
+
+impl View {
+    fn new(n_dot_v: f64, roughness: f64) -> View {
+        let nv = n_dot_v.clamp(crate::brdf::MIN_SHADE_N_DOT_V, 1.0);
+        let r = roughness.clamp(0.0, 1.0);
+        View {
+            nv,
+            sin_v: (1.0 - nv * nv).max(0.0).sqrt(),
+            alpha: (r * r).max(crate::brdf::ALPHA_FLOOR),
+            k: r * r / 2.0,
         }
     }
-    *out = kept;
+
+    /// The θ breaks at azimuth φ into `breaks`; returns cos φ.
+    fn theta_breaks_at(&self, phi: f64, breaks: &mut Vec<f64>) -> f64 {
+        let cos_phi = phi.cos();
+        let end = ((self.sin_v * cos_phi).atan2(self.nv) + FRAC_PI_2) / 2.0;
+        // n·l ≈ 2R (θ* − θ) near the end, R = √(sin²θ_v cos²φ + cos²θ_v).
+        let reach = 2.0 * (self.sin_v * self.sin_v * cos_phi * cos_phi + self.nv * self.nv).sqrt();
+        theta_breaks(self.alpha, end, self.nv / reach.max(1e-9), breaks);
+        cos_phi
+    }
 }
 
 /// (scale, bias) of the converged split sum at `n_dot_v` (clamped to ≥ 1e-4, as the Monte
 /// Carlo [`crate::ibl::dfg`] does) and perceptual roughness `roughness` (α = r², k = r²/2),
 /// with `order` Gauss-Legendre points per panel.
 pub fn dfg_quadrature(n_dot_v: f64, roughness: f64, model: DfgModel, order: usize) -> [f64; 2] {
-    let nv = n_dot_v.clamp(crate::brdf::MIN_SHADE_N_DOT_V, 1.0);
-    let r = roughness.clamp(0.0, 1.0);
-    let alpha = (r * r).max(crate::brdf::ALPHA_FLOOR);
-    let a2 = alpha * alpha;
-    let k = r * r / 2.0;
-    let sin_v = (1.0 - nv * nv).max(0.0).sqrt();
+    let view = View::new(n_dot_v, roughness);
+    let (nv, k, a2) = (view.nv, view.k, view.alpha * view.alpha);
     let rule = gauss_legendre(order.clamp(1, 64));
     match model {
         DfgModel::SchlickGgx => {
             // G2 = G1(n·v) G1(n·l), the first constant over the texel; as a fraction.
             let g1_v = nv / (nv * (1.0 - k) + k);
-            integrate(nv, sin_v, alpha, k, &rule, |x| {
-                (g1_v * x, x * (1.0 - k) + k)
-            })
+            integrate(&view, &rule, |x| (g1_v * x, x * (1.0 - k) + k))
         }
         DfgModel::HeightCorrelated => {
             // G2 = 1 / (1 + Λ(n·v) + Λ(n·l)), Λ(x) = t / (2 (1 + √(1 + t))) with
@@ -87,7 +106,7 @@ pub fn dfg_quadrature(n_dot_v: f64, roughness: f64, model: DfgModel, order: usiz
                 t / (2.0 * (1.0 + (1.0 + t).sqrt()))
             };
             let a = 1.0 + lambda_v;
-            integrate(nv, sin_v, alpha, k, &rule, |x| {
+            integrate(&view, &rule, |x| {
                 let q = x + (x * x + a2 * (1.0 - x * x)).sqrt();
                 let two_qx = 2.0 * q * x;
                 (two_qx, a * two_qx + a2 * (1.0 - x * x))
@@ -98,25 +117,15 @@ pub fn dfg_quadrature(n_dot_v: f64, roughness: f64, model: DfgModel, order: usiz
 
 /// The split-sum integrals of a view with the geometry term G2(n·l) given as a fraction
 /// (numerator, denominator), so that each node divides once.
-fn integrate(
-    nv: f64,
-    sin_v: f64,
-    alpha: f64,
-    k: f64,
-    rule: &[(f64, f64)],
-    g2: impl Fn(f64) -> (f64, f64),
-) -> [f64; 2] {
-    let a2 = alpha * alpha;
+fn integrate(view: &View, rule: &[(f64, f64)], g2: impl Fn(f64) -> (f64, f64)) -> [f64; 2] {
+    let (nv, sin_v) = (view.nv, view.sin_v);
+    let a2 = view.alpha * view.alpha;
     // D's α² / π and the 1 / (n·v), outside the sums.
     let constant = a2 / (PI * nv);
     let (mut scale, mut bias) = (0.0, 0.0);
     let mut breaks = Vec::with_capacity(64);
     for (phi, w_phi) in phi_nodes(nv, rule) {
-        let cos_phi = phi.cos();
-        let end = ((sin_v * cos_phi).atan2(nv) + FRAC_PI_2) / 2.0;
-        // n·l ≈ 2R (θ* − θ) near the end, R = √(sin²θ_v cos²φ + cos²θ_v).
-        let reach = 2.0 * (sin_v * sin_v * cos_phi * cos_phi + nv * nv).sqrt();
-        theta_breaks(alpha, end, nv.min(k.max(nv)) / reach.max(1e-9), &mut breaks);
+        let cos_phi = view.theta_breaks_at(phi, &mut breaks);
         let (mut s_phi, mut b_phi) = (0.0, 0.0);
         for w in breaks.windows(2) {
             let (mid, half) = ((w[0] + w[1]) / 2.0, (w[1] - w[0]) / 2.0);
@@ -147,21 +156,13 @@ fn integrate(
 /// The integrand evaluations [`dfg_quadrature`] makes for one texel (what the benchmark
 /// counts against the arithmetic floor).
 pub fn dfg_quadrature_nodes(n_dot_v: f64, roughness: f64, order: usize) -> usize {
-    let nv = n_dot_v.clamp(crate::brdf::MIN_SHADE_N_DOT_V, 1.0);
-    let r = roughness.clamp(0.0, 1.0);
-    let alpha = (r * r).max(crate::brdf::ALPHA_FLOOR);
-    let k = r * r / 2.0;
-    let sin_v = (1.0 - nv * nv).max(0.0).sqrt();
+    let view = View::new(n_dot_v, roughness);
     let order = order.clamp(1, 64);
-    let rule = gauss_legendre(order);
     let mut breaks = Vec::new();
-    phi_nodes(nv, &rule)
+    phi_nodes(view.nv, &gauss_legendre(order))
         .iter()
         .map(|&(phi, _)| {
-            let cos_phi = phi.cos();
-            let end = ((sin_v * cos_phi).atan2(nv) + FRAC_PI_2) / 2.0;
-            let reach = 2.0 * (sin_v * sin_v * cos_phi * cos_phi + nv * nv).sqrt();
-            theta_breaks(alpha, end, nv.min(k.max(nv)) / reach.max(1e-9), &mut breaks);
+            view.theta_breaks_at(phi, &mut breaks);
             (breaks.len() - 1) * order
         })
         .sum()
