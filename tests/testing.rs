@@ -244,6 +244,18 @@ fn catalogue_functions_are_brdfs_by_name() {
 }
 
 #[test]
+fn every_catalogue_function_fits_a_catalogue_call() {
+    for entry in refshade::catalogue::CATALOGUE {
+        assert!(
+            entry.real_slots() <= MAX_REALS,
+            "{}: {} reals",
+            entry.name,
+            entry.real_slots()
+        );
+    }
+}
+
+#[test]
 fn calls_render_as_wgsl() {
     let call =
         BrdfCall::parse("my_brdf(n_dot_v, l, 0.5, vec3<f32>(0.04), 1e-3, vec3f(1, 2, 3))").unwrap();

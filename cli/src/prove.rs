@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use refshade::testing::{
     catalogue_brdf, Check, Furnace, FurnaceReport, Reciprocity, ReciprocityReport, ValuesReport,
     DEFAULT_ENERGY_TOLERANCE, DEFAULT_LOBE_WIDTH, DEFAULT_RECIPROCITY_TOLERANCE,
+    GPU_RECIPROCITY_TOLERANCE,
 };
 use serde_json::json;
 
@@ -74,19 +75,25 @@ pub fn run(args: &ProveArgs) -> Result<ExitCode, CliError> {
     )?;
     let min_cosine = number("min-cosine", args.min_cosine, 0.0, 0.0, 0.999)?;
     let furnace = Furnace::new().width(width).tolerance(energy);
+    // An f64 BRDF differs from its swapped call by rounding only; an f32 shader by more.
+    let default_asymmetry = if args.shader.is_some() {
+        GPU_RECIPROCITY_TOLERANCE
+    } else {
+        DEFAULT_RECIPROCITY_TOLERANCE
+    };
+    let reciprocity = Reciprocity::new()
+        .tolerance(number(
+            "reciprocity-tolerance",
+            args.reciprocity_tolerance,
+            default_asymmetry,
+            0.0,
+            1.0,
+        )?)
+        .min_cosine(min_cosine);
     let proven = match &args.shader {
         None => {
             let brdf =
                 catalogue_brdf(&args.brdf).map_err(|e| CliError::Usage(format!("--brdf: {e}")))?;
-            let reciprocity = Reciprocity::new()
-                .tolerance(number(
-                    "reciprocity-tolerance",
-                    args.reciprocity_tolerance,
-                    DEFAULT_RECIPROCITY_TOLERANCE,
-                    0.0,
-                    1.0,
-                )?)
-                .min_cosine(min_cosine);
             Proven {
                 device: "CPU (f64)".into(),
                 call: args.brdf.trim().to_string(),
@@ -95,7 +102,7 @@ pub fn run(args: &ProveArgs) -> Result<ExitCode, CliError> {
                 values: refshade::testing::values(&brdf),
             }
         }
-        Some(path) => on_gpu(args, path, furnace, min_cosine)?,
+        Some(path) => on_gpu(args, path, furnace, reciprocity)?,
     };
     let pass = proven.furnace.pass() && proven.reciprocity.pass() && proven.values.pass();
     if args.json {
@@ -157,7 +164,12 @@ fn finite(x: f64) -> serde_json::Value {
 }
 
 #[cfg(not(feature = "gpu"))]
-fn on_gpu(_: &ProveArgs, _: &std::path::Path, _: Furnace, _: f64) -> Result<Proven, CliError> {
+fn on_gpu(
+    _: &ProveArgs,
+    _: &std::path::Path,
+    _: Furnace,
+    _: Reciprocity,
+) -> Result<Proven, CliError> {
     Err(CliError::NoAdapter(
         "--shader needs a GPU: this refshade was built without its `gpu` feature".into(),
     ))
@@ -168,21 +180,12 @@ fn on_gpu(
     args: &ProveArgs,
     path: &std::path::Path,
     furnace: Furnace,
-    min_cosine: f64,
+    reciprocity: Reciprocity,
 ) -> Result<Proven, CliError> {
     use refshade::gpu::Gpu;
-    use refshade::testing::gpu::{Prove, WgslBrdf, GPU_RECIPROCITY_TOLERANCE};
+    use refshade::testing::gpu::{Prove, WgslBrdf};
 
     let backends = crate::device::backends(args.backend.as_deref())?;
-    let reciprocity = Reciprocity::new()
-        .tolerance(number(
-            "reciprocity-tolerance",
-            args.reciprocity_tolerance,
-            GPU_RECIPROCITY_TOLERANCE,
-            0.0,
-            1.0,
-        )?)
-        .min_cosine(min_cosine);
     let source = crate::shader::read_shader(path)?;
     let brdf = WgslBrdf::new(&source, &args.brdf)
         .map_err(|e| CliError::Usage(format!("{}: {e}", path.display())))?;

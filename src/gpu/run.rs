@@ -53,23 +53,24 @@ impl Gpu {
     }
 
     /// [`Gpu::run_compute_batches`] on `count` batches made one at a time by `batch(i)`, so
-    /// that one is in memory at a time; `each(i, results)` receives each one's results.
-    pub fn run_compute_each(
+    /// that one is in memory at a time; `each(i, context, results)` receives each one's
+    /// results with what `batch(i)` returned beside it (its quadrature weights, say).
+    pub fn run_compute_each<C>(
         &self,
         library: &str,
         sig: &Signature,
         count: usize,
-        mut batch: impl FnMut(usize) -> Batch,
-        mut each: impl FnMut(usize, Vec<f32>),
+        mut batch: impl FnMut(usize) -> (Batch, C),
+        mut each: impl FnMut(usize, C, Vec<f32>),
     ) -> Result<Timing, GpuError> {
         let start = Instant::now();
         let pipeline = self.compute_pipeline(&sig.name, &compute_wrapper(library, sig))?;
         let build_s = start.elapsed().as_secs_f64();
         let start = Instant::now();
         for i in 0..count {
-            let rows = batch(i);
+            let (rows, context) = batch(i);
             self.check_batch(sig, &rows)?;
-            each(i, self.dispatch_rows(&pipeline, sig, &rows)?);
+            each(i, context, self.dispatch_rows(&pipeline, sig, &rows)?);
         }
         Ok(Timing {
             build_s,

@@ -69,19 +69,19 @@ impl Quantity {
         }
     }
 
-    /// Its value in `g`, as reals.
-    pub fn value(self, g: &Geometry) -> Vec<f64> {
-        let vector = |d: DVec3| d.to_array().to_vec();
-        match self {
-            Quantity::NDotV => vec![g.n_dot_v],
-            Quantity::NDotL => vec![g.n_dot_l],
-            Quantity::NDotH => vec![g.n_dot_h],
-            Quantity::VDotH | Quantity::LDotH => vec![g.v_dot_h],
-            Quantity::N => vector(g.n),
-            Quantity::V => vector(g.v),
-            Quantity::L => vector(g.l),
-            Quantity::H => vector(g.h),
-        }
+    /// Its value in `g`, as reals (one for a cosine, three for a vector).
+    pub fn value(self, g: &Geometry) -> impl Iterator<Item = f64> {
+        let (components, n) = match self {
+            Quantity::NDotV => ([g.n_dot_v, 0.0, 0.0], 1),
+            Quantity::NDotL => ([g.n_dot_l, 0.0, 0.0], 1),
+            Quantity::NDotH => ([g.n_dot_h, 0.0, 0.0], 1),
+            Quantity::VDotH | Quantity::LDotH => ([g.v_dot_h, 0.0, 0.0], 1),
+            Quantity::N => (g.n.to_array(), 3),
+            Quantity::V => (g.v.to_array(), 3),
+            Quantity::L => (g.l.to_array(), 3),
+            Quantity::H => (g.h.to_array(), 3),
+        };
+        components.into_iter().take(n)
     }
 
     fn from_name(name: &str) -> Option<Quantity> {
@@ -343,6 +343,9 @@ impl BrdfCall {
     }
 }
 
+/// The most reals a catalogue call may take (the widest function takes 30).
+pub const MAX_REALS: usize = 32;
+
 /// A catalogue function as a BRDF closure `f(v, l) -> RGB` in the local frame: `call` names
 /// it and binds each argument (for example
 /// `brdf_metallic_roughness(vec3(0.9), 0.0, 0.5, n_dot_v, n_dot_l, n_dot_h, v_dot_h)`). It is
@@ -378,18 +381,39 @@ pub fn catalogue_brdf(call: &str) -> Result<impl Fn(DVec3, DVec3) -> DVec3, Call
             got: entry.output.wgsl(),
         });
     }
+    // The constants in place once; each call writes only the quantities, into buffers on
+    // the stack (the catalogue's widest function takes 30 reals and 2 integers).
+    let (mut reals, mut uints) = (Vec::new(), Vec::new());
+    let mut slots = Vec::new();
+    for (o, a) in call.operands.iter().zip(entry.args) {
+        match o {
+            Operand::Quantity(q) => {
+                slots.push((reals.len(), *q));
+                reals.extend(std::iter::repeat_n(0.0, a.shape.len()));
+            }
+            Operand::Scalar(x) if a.shape == Shape::Uint => uints.push(*x as u32),
+            Operand::Scalar(x) => reals.push(*x),
+            Operand::Vector(d) => reals.extend(d.to_array()),
+        }
+    }
+    // A property of the static catalogue (tests/testing.rs checks every entry), not of the call.
+    assert!(
+        reals.len() <= MAX_REALS,
+        "{} takes more than {MAX_REALS} reals",
+        entry.name
+    );
+    let mut template = [0.0f64; MAX_REALS];
+    template[..reals.len()].copy_from_slice(&reals);
+    let len = reals.len();
     Ok(move |v: DVec3, l: DVec3| {
         let g = Geometry::local(v, l);
-        let (mut reals, mut uints) = (Vec::new(), Vec::new());
-        for (o, a) in call.operands.iter().zip(entry.args) {
-            match o {
-                Operand::Quantity(q) => reals.extend(q.value(&g)),
-                Operand::Scalar(x) if a.shape == Shape::Uint => uints.push(*x as u32),
-                Operand::Scalar(x) => reals.push(*x),
-                Operand::Vector(d) => reals.extend(d.to_array()),
+        let mut row = template;
+        for &(at, q) in &slots {
+            for (k, x) in q.value(&g).enumerate() {
+                row[at + k] = x;
             }
         }
-        match entry.eval_slices::<f64>(&reals, &uints) {
+        match entry.eval_slices::<f64>(&row[..len], &uints) {
             Ok(out) if entry.output == Shape::Vec3 => DVec3::from_array(out),
             Ok(out) => DVec3::splat(out[0]),
             Err(_) => DVec3::NAN,

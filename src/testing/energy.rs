@@ -126,15 +126,10 @@ impl Furnace {
             .views()
             .into_iter()
             .map(|v| {
-                let mut sum = DVec3::ZERO;
-                for node in self.nodes(v) {
-                    let f = brdf(v, node.direction);
-                    if f.is_finite() {
-                        sum += f * node.weight;
-                    } else {
-                        nonfinite += 1;
-                    }
-                }
+                let nodes = self.nodes(v);
+                let (sum, bad) =
+                    weighted_sum(nodes.iter().map(|n| (n.weight, brdf(v, n.direction))));
+                nonfinite += bad;
                 (v.z, sum)
             })
             .collect();
@@ -160,6 +155,20 @@ impl Furnace {
             quadrature_error: FURNACE_QUADRATURE_ERROR,
         }
     }
+}
+
+/// Σ weight · f over the finite values, and how many were not finite (the furnace's sum,
+/// whether the values come from a closure or a GPU).
+pub(crate) fn weighted_sum(terms: impl Iterator<Item = (f64, DVec3)>) -> (DVec3, usize) {
+    let (mut sum, mut nonfinite) = (DVec3::ZERO, 0);
+    for (weight, f) in terms {
+        if f.is_finite() {
+            sum += f * weight;
+        } else {
+            nonfinite += 1;
+        }
+    }
+    (sum, nonfinite)
 }
 
 /// [`Furnace::check`] with the default furnace.

@@ -10,9 +10,10 @@ use std::fmt;
 
 use glam::DVec3;
 
+use super::energy::weighted_sum;
 use super::{
-    BrdfCall, CallError, Check, Furnace, FurnaceReport, Geometry, Reciprocity, ReciprocityReport,
-    ValuesReport,
+    BrdfCall, CallError, Check, Furnace, FurnaceReport, Geometry, Quantity, Reciprocity,
+    ReciprocityReport, ValuesReport,
 };
 use crate::catalogue::{Arg, Domain, Shape};
 use crate::gpu::source::{
@@ -23,9 +24,7 @@ use crate::inputs::Batch;
 use crate::report::Timing;
 use crate::wrapper::Signature;
 
-/// The default bound on a GPU BRDF's relative asymmetry: f32 evaluation of the swapped call
-/// may round differently (about 80 ulp).
-pub const GPU_RECIPROCITY_TOLERANCE: f64 = 1e-5;
+pub use super::GPU_RECIPROCITY_TOLERANCE;
 
 /// A user's WGSL BRDF, ready to run: the source with a probe that makes the call.
 #[derive(Clone, Debug)]
@@ -33,6 +32,8 @@ pub struct WgslBrdf {
     source: String,
     signature: Signature,
     call: BrdfCall,
+    /// The call's quantities, the probe's parameters in order.
+    quantities: Vec<Quantity>,
 }
 
 /// Why a WGSL BRDF cannot be proven as given.
@@ -80,9 +81,9 @@ impl WgslBrdf {
                     .collect(),
             }));
         }
-        let args: Vec<Arg> = call
-            .quantities()
-            .into_iter()
+        let quantities = call.quantities();
+        let args: Vec<Arg> = quantities
+            .iter()
             .map(|q| Arg::positional(q.name(), q.shape(), Domain::SignedCosine))
             .collect();
         let params: Vec<String> = args
@@ -102,13 +103,14 @@ impl WgslBrdf {
             source: probed,
             signature,
             call,
+            quantities,
         })
     }
 
     /// One row of reals for the configuration (v, l) in the local frame.
     fn row(&self, v: DVec3, l: DVec3, reals: &mut Vec<f64>) {
         let g = Geometry::local(v, l);
-        for q in self.call.quantities() {
+        for q in &self.quantities {
             reals.extend(q.value(&g));
         }
     }
@@ -186,29 +188,30 @@ impl Gpu {
         let pairs = prove.reciprocity.pairs();
         let configurations = super::default_configurations();
         let (mut forward, mut backward, mut values) = (Vec::new(), Vec::new(), Vec::new());
-        // Batches 0..views: the furnace's nodes per view; then f(v, l), f(l, v) and the values.
-        let nodes_of = |i: usize| prove.furnace.nodes(views[i]);
+        // Batches 0..views: the furnace's nodes per view, which go with the batch to its
+        // results; then f(v, l), f(l, v) and the values.
         let timing = self.run_compute_each(
             &brdf.source,
             &brdf.signature,
             views.len() + 3,
             |i| match i.checked_sub(views.len()) {
-                None => brdf.batch(nodes_of(i).into_iter().map(|n| (views[i], n.direction))),
-                Some(0) => brdf.batch(pairs.iter().copied()),
-                Some(1) => brdf.batch(pairs.iter().map(|&(v, l)| (l, v))),
-                Some(_) => brdf.batch(configurations.iter().map(|c| (c.v, c.l))),
-            },
-            |i, out| match i.checked_sub(views.len()) {
                 None => {
-                    let mut sum = DVec3::ZERO;
-                    for (node, f) in nodes_of(i).iter().zip(rgb(&out)) {
-                        if f.is_finite() {
-                            sum += f * node.weight;
-                        } else {
-                            nonfinite += 1;
-                        }
-                    }
+                    let nodes = prove.furnace.nodes(views[i]);
+                    let batch = brdf.batch(nodes.iter().map(|n| (views[i], n.direction)));
+                    (batch, nodes)
+                }
+                Some(0) => (brdf.batch(pairs.iter().copied()), Vec::new()),
+                Some(1) => (brdf.batch(pairs.iter().map(|&(v, l)| (l, v))), Vec::new()),
+                Some(_) => (
+                    brdf.batch(configurations.iter().map(|c| (c.v, c.l))),
+                    Vec::new(),
+                ),
+            },
+            |i, nodes, out| match i.checked_sub(views.len()) {
+                None => {
+                    let (sum, bad) = weighted_sum(nodes.iter().map(|n| n.weight).zip(rgb(&out)));
                     albedo[i] = (views[i].z, sum);
+                    nonfinite += bad;
                 }
                 Some(0) => forward = rgb(&out).collect(),
                 Some(1) => backward = rgb(&out).collect(),

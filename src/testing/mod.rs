@@ -44,7 +44,7 @@ mod values;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 
-pub use call::{catalogue_brdf, BrdfCall, CallError, Operand, Quantity};
+pub use call::{catalogue_brdf, BrdfCall, CallError, Operand, Quantity, MAX_REALS};
 pub use chi_square::{
     assert_sampler_matches, chi_square, chi_square_survival, ChiSquare, ChiSquareReport,
 };
@@ -60,7 +60,7 @@ pub use microfacet::{
 pub use values::{
     assert_finite_and_non_negative, assert_reciprocal, configurations, default_configurations,
     pairs, reciprocity, values, Configuration, Reciprocity, ReciprocityReport, ValuesReport,
-    DEFAULT_CONFIGURATIONS, DEFAULT_RECIPROCITY_TOLERANCE,
+    DEFAULT_CONFIGURATIONS, DEFAULT_RECIPROCITY_TOLERANCE, GPU_RECIPROCITY_TOLERANCE,
 };
 
 /// A check's report: whether it passed, and (through `Display`) what it found.

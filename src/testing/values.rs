@@ -13,6 +13,10 @@ use crate::inputs::SplitMix64;
 /// evaluated with its arguments swapped differs by rounding only.
 pub const DEFAULT_RECIPROCITY_TOLERANCE: f64 = 1e-9;
 
+/// The default bound on a GPU BRDF's relative asymmetry: f32 evaluation of the swapped call
+/// may round differently (about 80 ulp).
+pub const GPU_RECIPROCITY_TOLERANCE: f64 = 1e-5;
+
 /// The default number of configurations of each check.
 pub const DEFAULT_CONFIGURATIONS: usize = 4096;
 
