@@ -9,7 +9,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use refshade::env::{self, Source, PREFILTER_DEFAULT_SAMPLES};
+use refshade::env::{self, PrefilterMethod, Source, PREFILTER_DEFAULT_SAMPLES};
 use refshade::ibl::DfgModel;
 use refshade::lut::{
     dfg_quadrature_nodes, DfgLut, LutMethod, LUT_DEFAULT_SAMPLES, LUT_QUADRATURE_ORDER,
@@ -104,15 +104,43 @@ fn main() {
             );
         }
     }
+    for size in [128usize, 256] {
+        let cube = Source::Builtin.to_cube(size);
+        let mut times: Vec<f64> = (0..3)
+            .map(|_| {
+                let start = Instant::now();
+                black_box(env::prefilter(&cube, 6, PrefilterMethod::Convolution, &|_| {}).unwrap());
+                start.elapsed().as_secs_f64()
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        let levels = env::prefilter(&cube, 6, PrefilterMethod::Convolution, &|_| {}).unwrap();
+        let mean0 = levels[0].stats().2[0];
+        let drift = levels
+            .iter()
+            .map(|l| (l.stats().2[0] / mean0 - 1.0).abs())
+            .fold(0.0, f64::max);
+        println!(
+            "prefilter {size}-texel cube, 6 levels by convolution: {:.3} s (median of 3), levels' means within {drift:.1e} of level 0's",
+            times[1]
+        );
+    }
     let cube = Source::Builtin.to_cube(256);
+    let method = PrefilterMethod::ImportanceSampled {
+        samples: PREFILTER_DEFAULT_SAMPLES,
+    };
     let start = Instant::now();
-    let levels = env::prefilter(&cube, 6, PREFILTER_DEFAULT_SAMPLES, &|_| {}).unwrap();
+    let levels = env::prefilter(&cube, 6, method, &|_| {}).unwrap();
     let seconds = start.elapsed().as_secs_f64();
-    black_box(&levels);
+    let mean0 = levels[0].stats().2[0];
+    let drift = levels
+        .iter()
+        .map(|l| (l.stats().2[0] / mean0 - 1.0).abs())
+        .fold(0.0, f64::max);
     let samples = env::prefilter_texels(256, 6) as f64 * PREFILTER_DEFAULT_SAMPLES as f64;
     let rate = samples / seconds;
     println!(
-        "prefilter 256-texel cube, 6 levels x {} samples: {seconds:.2} s, {:.3e} samples/s, {:.1}x the arithmetic floor",
+        "prefilter 256-texel cube, 6 levels x {} samples (importance-sampled): {seconds:.2} s, {:.3e} samples/s, {:.1}x the arithmetic floor, levels' means within {drift:.1e} of level 0's",
         PREFILTER_DEFAULT_SAMPLES,
         rate,
         peak / (rate * PREFILTER_OPS_PER_SAMPLE)

@@ -6,7 +6,7 @@ use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use refshade::env::{self, face_direction, face_of, Cube, Equirect, Source};
+use refshade::env::{self, face_direction, face_of, Cube, Equirect, PrefilterMethod, Source};
 use refshade::Roughness;
 
 fn smooth(d: DVec3) -> [f32; 3] {
@@ -86,13 +86,21 @@ fn cube_sampling_has_no_seams_and_round_trips_through_equirect() {
 fn uniform_environment_prefilters_to_itself_and_irradiates_pi_l() {
     let l = [1.5f32, 0.25, 3.0];
     let cube = Source::Uniform(l).to_cube(32);
-    let levels = env::prefilter(&cube, 6, 64, &|_| {}).unwrap();
-    assert_eq!(levels.len(), 6);
-    for (k, level) in levels.iter().enumerate() {
-        assert_eq!(level.size, (32 >> k).max(1));
-        for (_, _, t) in level.texels() {
-            for c in 0..3 {
-                assert!((t[c] - l[c]).abs() <= 1e-6 * l[c], "level {k}: {t:?}");
+    for method in [
+        PrefilterMethod::Convolution,
+        PrefilterMethod::ImportanceSampled { samples: 64 },
+    ] {
+        let levels = env::prefilter(&cube, 6, method, &|_| {}).unwrap();
+        assert_eq!(levels.len(), 6);
+        for (k, level) in levels.iter().enumerate() {
+            assert_eq!(level.size, (32 >> k).max(1));
+            for (_, _, t) in level.texels() {
+                for c in 0..3 {
+                    assert!(
+                        (t[c] - l[c]).abs() <= 1e-6 * l[c],
+                        "{method:?} level {k}: {t:?}"
+                    );
+                }
             }
         }
     }
@@ -138,27 +146,25 @@ fn worst_isolation(level: &Cube) -> f32 {
 fn a_bright_texel_spreads_smoothly_and_keeps_its_energy() {
     let mut cube = Cube::from_fn(32, |_| [0.01; 3]);
     cube.faces[4][16 * 32 + 11] = [5000.0; 3];
-    let levels = env::prefilter(&cube, 6, 2048, &|_| {}).unwrap();
+    let levels = env::prefilter(&cube, 6, PrefilterMethod::Convolution, &|_| {}).unwrap();
     let energy = |c: &Cube| c.stats().2[0];
     let total = energy(&levels[0]);
     let ratios: Vec<f64> = levels.iter().map(|l| energy(l) / total).collect();
     let isolation: Vec<f32> = levels.iter().map(worst_isolation).collect();
-    println!("energy of each level / the environment's: {ratios:.4?}; isolation: {isolation:.2?}");
+    println!("energy of each level / the environment's: {ratios:.5?}; isolation: {isolation:.2?}");
     for k in 1..levels.len() {
-        // Energy: the solid-angle mean of each level of at least 4 texels a side stays within
-        // 5% of the environment's (a 1- or 2-texel level samples its own lobe too coarsely).
-        if levels[k].size >= 4 {
-            assert!(
-                (ratios[k] - 1.0).abs() < 0.05,
-                "level {k}: energy ratio {}",
-                ratios[k]
-            );
-        }
-        // No fireflies: no texel stands out from its brightest neighbour by more than 4×. (At
-        // level 1 the true lobe is narrower than a texel and its peak stands 2.8× above its
+        // Energy: a single texel is the hardest case (all of its energy sits in one cell of
+        // every mip); every level keeps it within 0.5%.
+        assert!(
+            (ratios[k] - 1.0).abs() < 5e-3,
+            "level {k}: energy ratio {}",
+            ratios[k]
+        );
+        // No fireflies: no texel stands out from its brightest neighbour by more than 3×. (At
+        // level 1 the true lobe is about a texel wide, so its peak stands above its
         // neighbours; undersampled fireflies stand out by orders of magnitude.)
         assert!(
-            isolation[k] < 4.0,
+            isolation[k] < 3.0,
             "level {k}: a texel {}× its brightest neighbour",
             isolation[k]
         );
@@ -167,11 +173,182 @@ fn a_bright_texel_spreads_smoothly_and_keeps_its_energy() {
 
 #[test]
 fn a_smooth_environment_keeps_its_energy_at_every_level() {
-    let levels = env::prefilter(&Cube::from_fn(64, smooth), 6, 256, &|_| {}).unwrap();
+    let levels = env::prefilter(
+        &Cube::from_fn(64, smooth),
+        6,
+        PrefilterMethod::Convolution,
+        &|_| {},
+    )
+    .unwrap();
     let total = levels[0].stats().2[0];
     for (k, level) in levels.iter().enumerate() {
         let ratio = level.stats().2[0] / total;
-        assert!((ratio - 1.0).abs() < 1e-3, "level {k}: {ratio}");
+        assert!((ratio - 1.0).abs() < 1e-4, "level {k}: {ratio}");
+    }
+}
+
+/// The split-sum kernel D(n·h) μ / 4 of [`env::prefilter`], written out here: GGX with
+/// α = r², (n·h)² = (1 + μ)/2.
+fn kernel(mu: f64, alpha: f64) -> f64 {
+    let a2 = alpha * alpha;
+    let nh2 = 0.5 * (1.0 + mu);
+    let d = nh2 * (a2 - 1.0) + 1.0;
+    a2 / (PI * d * d) * mu / 4.0
+}
+
+/// λ_l = ∫ K(μ) P_l(μ) dμ / ∫ K(μ) dμ over μ ∈ [0, 1] (Funk-Hecke: a zonal kernel scales a
+/// degree-l harmonic by λ_l), by Gauss-Legendre on panels graded towards μ = 1 where a narrow
+/// lobe lives.
+fn funk_hecke(alpha: f64, legendre: impl Fn(f64) -> f64) -> f64 {
+    let rule = refshade::quadrature::gauss_legendre(24);
+    let mut breaks = vec![0.0];
+    let mut gap = 1.0;
+    while gap > 1e-7 {
+        gap *= 0.5;
+        breaks.push(1.0 - gap);
+    }
+    breaks.push(1.0);
+    let integral =
+        |f: &dyn Fn(f64) -> f64| refshade::quadrature::integrate_panels(&breaks, &rule, f);
+    integral(&|mu| kernel(mu, alpha) * legendre(mu)) / integral(&|mu| kernel(mu, alpha))
+}
+
+#[test]
+fn convolution_follows_the_funk_hecke_closed_form_texel_by_texel() {
+    // smooth = 1 + 0.5 y + 0.3 x − 0.2 zx: degree 0, 1 and 2 harmonics (zx is one), so each
+    // level is 1 + λ₁ (0.5 y + 0.3 x) − 0.2 λ₂ zx at its texels, averaged over each texel.
+    let levels = env::prefilter(
+        &Cube::from_fn(64, smooth),
+        6,
+        PrefilterMethod::Convolution,
+        &|_| {},
+    )
+    .unwrap();
+    for (k, level) in levels.iter().enumerate().skip(1) {
+        let alpha = env::level_roughness(k, 6).powi(2);
+        let l1 = funk_hecke(alpha, |mu| mu);
+        let l2 = funk_hecke(alpha, |mu| 0.5 * (3.0 * mu * mu - 1.0));
+        let mut worst = 0.0f64;
+        for (n, _, t) in level.texels() {
+            let want = 1.0 + l1 * (0.5 * n.y + 0.3 * n.x) - 0.2 * l2 * n.z * n.x;
+            worst = worst.max((t[0] as f64 - want).abs() / want);
+        }
+        println!("level {k}: λ₁ {l1:.6}, λ₂ {l2:.6}, worst relative error {worst:.2e}");
+        // A texel's value is its area mean, the closed form its centre's: they differ by
+        // about ΔΩ/24 of the curvature, 1e-3 at the 2-texel level.
+        // Measured: 3.3e-3, 1.5e-2, 2.6e-2, 3.0e-2 and 6.2e-2 at levels 1 to 5 (the last two
+        // of 4 and 2 texels a side, whose area means stand apart from centres). The tail's coarse cells read the
+        // kernel at their centres times their mean radiance, which misses the covariance of
+        // the two across a cell (first order in the cell's size; Karis's estimator at 4096
+        // samples is within 1e-3 here, the energy tests above are what the convolution wins).
+        let bound = [0.0, 4e-3, 2e-2, 3.3e-2, 3.7e-2, 8e-2][k];
+        assert!(worst < bound, "level {k}: {worst}");
+    }
+}
+
+/// An equirectangular sky of 0.25 with a disc of `radiance` and angular radius `radius_deg`
+/// towards `sun`, `width` × `width / 2` pixels, each pixel inside or outside by its centre.
+fn sun_sky(sun: DVec3, radius_deg: f64, radiance: f32, width: usize) -> Equirect {
+    let (sun, cos_radius) = (sun.normalize(), radius_deg.to_radians().cos());
+    let height = width / 2;
+    let pixels = (0..width * height)
+        .map(|k| {
+            let d = Equirect::direction(
+                ((k % width) as f64 + 0.5) / width as f64,
+                ((k / width) as f64 + 0.5) / height as f64,
+            );
+            if d.dot(sun) > cos_radius {
+                [radiance; 3]
+            } else {
+                [0.25; 3]
+            }
+        })
+        .collect();
+    Equirect {
+        width,
+        height,
+        pixels,
+    }
+}
+
+#[test]
+fn a_sun_keeps_its_energy_at_every_level_wherever_it_sits_on_the_cube() {
+    // A 3° sun of 1000 over a 0.25 sky holds 41% of the energy. At a face's centre (a texel
+    // corner), on an edge and at a corner of the cube; at 64 and 128 texels.
+    let places = [
+        ("face", DVec3::new(0.01, 0.02, 1.0)),
+        ("edge", DVec3::new(1.0, 0.02, 1.0)),
+        ("corner", DVec3::new(1.0, 1.0, 1.0)),
+    ];
+    for (place, sun) in places {
+        let image = sun_sky(sun, 1.5, 1000.0, 1024);
+        let source = image.stats().2[0];
+        for size in [64, 128] {
+            let cube = Cube::from_equirect(&image, size);
+            let levels =
+                env::prefilter_owned(cube, 6, PrefilterMethod::Convolution, &|_| {}).unwrap();
+            let level0 = levels[0].stats().2[0];
+            let drift: Vec<f64> = levels
+                .iter()
+                .map(|l| l.stats().2[0] / level0 - 1.0)
+                .collect();
+            println!(
+                "{place} {size}: level 0 / source − 1 = {:+.5}; levels / level 0 − 1 = {drift:+.5?}",
+                level0 / source - 1.0
+            );
+            assert!(
+                (level0 / source - 1.0).abs() < 1e-3,
+                "{place} {size}: level 0 {level0} vs {source}"
+            );
+            for (k, d) in drift.iter().enumerate() {
+                assert!(d.abs() < 1e-3, "{place} {size}: level {k} drifts {d:+.5}");
+            }
+        }
+    }
+}
+
+/// The mean of [`env::builtin_sky`] over the sphere, independently: its sun disc (1000 ×
+/// (1, 0.9, 0.7) within 1.5° of its direction, all above the horizon) in closed form, the
+/// rest by Gauss-Legendre in (cos θ, φ) with the horizon as a panel edge.
+fn builtin_sky_mean() -> f64 {
+    let sun = DVec3::new(0.3, 0.57, -0.76).normalize();
+    let cos_disc = 1.5f64.to_radians().cos();
+    let disc = 1000.0 * 2.0 * PI * (1.0 - cos_disc);
+    let rule = refshade::quadrature::gauss_legendre(32);
+    let z_breaks: Vec<f64> = (0..=64).map(|i| -1.0 + i as f64 / 32.0).collect();
+    let phi_breaks: Vec<f64> = (0..=128).map(|i| 2.0 * PI * i as f64 / 128.0).collect();
+    let rest = refshade::quadrature::integrate_panels(&z_breaks, &rule, |z| {
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        refshade::quadrature::integrate_panels(&phi_breaks, &rule, |phi| {
+            let d = DVec3::new(s * phi.cos(), z, s * phi.sin());
+            let inside = d.dot(sun) > cos_disc;
+            env::builtin_sky(d)[0] as f64 - if inside { 1000.0 } else { 0.0 }
+        })
+    });
+    (disc + rest) / (4.0 * PI)
+}
+
+#[test]
+fn the_builtin_sky_keeps_its_energy_from_the_source_to_every_level() {
+    let source = builtin_sky_mean();
+    for size in [64, 128] {
+        let levels = env::prefilter_owned(
+            Source::Builtin.to_cube(size),
+            6,
+            PrefilterMethod::Convolution,
+            &|_| {},
+        )
+        .unwrap();
+        let level0 = levels[0].stats().2[0];
+        println!("builtin {size}: level 0 {level0:.6} vs the sky's {source:.6}");
+        assert!(
+            (level0 / source - 1.0).abs() < 1e-3,
+            "{size}: {level0} vs {source}"
+        );
+        for (k, l) in levels.iter().enumerate() {
+            let d = l.stats().2[0] / level0 - 1.0;
+            assert!(d.abs() < 1e-3, "{size}: level {k} drifts {d:+.5}");
+        }
     }
 }
 
@@ -286,9 +463,22 @@ fn bad_files_give_typed_errors_that_name_them() {
 #[test]
 fn prefiltering_in_place_gives_the_same_levels() {
     let cube = Source::Builtin.to_cube(16);
-    let borrowed = env::prefilter(&cube, 4, 32, &|_| {}).unwrap();
-    let owned = env::prefilter_owned(cube.clone(), 4, 32, &|_| {}).unwrap();
+    let method = PrefilterMethod::Convolution;
+    let borrowed = env::prefilter(&cube, 4, method, &|_| {}).unwrap();
+    let owned = env::prefilter_owned(cube.clone(), 4, method, &|_| {}).unwrap();
     assert!(borrowed == owned);
     assert!(owned[0] == cube);
-    assert!(env::prefilter_owned(cube, 0, 32, &|_| {}).is_err());
+    assert_eq!(
+        env::prefilter_owned(cube.clone(), 0, method, &|_| {}),
+        Err(env::EnvError::Levels(0))
+    );
+    let no_samples = PrefilterMethod::ImportanceSampled { samples: 0 };
+    assert_eq!(
+        env::prefilter(&cube, 4, no_samples, &|_| {}),
+        Err(env::EnvError::Samples(0))
+    );
+    let odd = Cube::from_fn(12, |_| [1.0; 3]);
+    let e = env::prefilter(&odd, 4, method, &|_| {}).unwrap_err();
+    assert_eq!(e, env::EnvError::Size(12));
+    assert!(e.to_string().contains("power-of-two"), "{e}");
 }

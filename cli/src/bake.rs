@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Args;
+use refshade::env::PrefilterMethod;
 use refshade::ibl::DfgModel;
 use refshade::lut::{DfgLut, LutMethod, LUT_DEFAULT_SAMPLES};
 
@@ -140,9 +141,13 @@ pub struct PrefilterArgs {
     /// Levels: the mirror level and levels - 1 blurred ones.
     #[arg(long, default_value_t = 6)]
     levels: usize,
-    /// GGX samples per texel.
-    #[arg(long, default_value_t = refshade::env::PREFILTER_DEFAULT_SAMPLES)]
-    samples: u32,
+    /// How to convolve: convolution (direct, over the source's mips; keeps every level's
+    /// mean) or importance-sampled (Karis's estimator, --samples per texel, for comparison).
+    #[arg(long, default_value = "convolution")]
+    method: String,
+    /// GGX samples per texel of --method importance-sampled (default 256).
+    #[arg(long)]
+    samples: Option<u32>,
     /// Directory for level_<l>.exr and sh9.json.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -175,13 +180,42 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
             args.size
         )));
     }
+    let method = match (args.method.as_str(), args.samples) {
+        ("convolution", None) => PrefilterMethod::Convolution,
+        ("convolution", Some(_)) => {
+            return Err(CliError::Usage(
+                "--samples is for --method importance-sampled; convolution takes none".into(),
+            ))
+        }
+        ("importance-sampled", samples) => PrefilterMethod::ImportanceSampled {
+            samples: samples.unwrap_or(refshade::env::PREFILTER_DEFAULT_SAMPLES),
+        },
+        (other, _) => {
+            return Err(CliError::Usage(format!(
+                "unknown --method '{other}'; expected convolution or importance-sampled"
+            )))
+        }
+    };
+    if let PrefilterMethod::ImportanceSampled { samples } = method {
+        if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
+            return Err(refshade::env::EnvError::Samples(samples).into());
+        }
+    }
+    if !args.size.is_power_of_two() {
+        return Err(refshade::env::EnvError::Size(args.size).into());
+    }
     let env = source(&args.env)?;
+    let source_mean = match &env {
+        refshade::env::Source::Image(image) => Some(image.stats().2),
+        refshade::env::Source::Uniform(c) => Some(c.map(f64::from)),
+        refshade::env::Source::Builtin => None,
+    };
     let cube = env.to_cube(args.size);
     let total = refshade::env::prefilter_texels(args.size, args.levels);
     let levels = refshade::env::prefilter_owned(
         cube,
         args.levels,
-        args.samples,
+        method,
         &progress(total, "prefiltered texels"),
     )?;
     let sh = refshade::env::project_sh9(&levels[0]);
@@ -219,7 +253,7 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
     if args.json {
         println!(
             "{}",
-            serde_json::json!({"levels": stats, "sh9": sh, "diffuse_up": up})
+            serde_json::json!({"source_mean": source_mean, "levels": stats, "sh9": sh, "diffuse_up": up})
         );
     } else {
         for s in &stats {

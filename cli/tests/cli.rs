@@ -405,6 +405,8 @@ fn prefilter_writes_one_exr_cube_per_level_and_sh9_json() {
         "16",
         "--levels",
         "3",
+        "--method",
+        "importance-sampled",
         "--samples",
         "32",
         "--out",

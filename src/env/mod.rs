@@ -15,12 +15,15 @@ use std::fmt;
 
 use glam::{DVec2, DVec3};
 
+mod convolve;
 mod irradiance;
 mod prefilter;
+mod resample;
 
 pub use irradiance::{irradiance_cube, project_sh9, sh9_irradiance_at};
 pub use prefilter::{
-    level_roughness, prefilter, prefilter_owned, prefilter_texels, PREFILTER_DEFAULT_SAMPLES,
+    level_roughness, prefilter, prefilter_owned, prefilter_texels, PrefilterMethod,
+    PREFILTER_DEFAULT_SAMPLES,
 };
 
 /// Linear RGB radiance.
@@ -46,13 +49,12 @@ pub enum EnvError {
     /// An environment specification that is neither `builtin`, `uniform:R,G,B` with three
     /// finite numbers ≥ 0, nor a file.
     Spec(String),
-    /// A prefilter level count outside `[1, 16]`, or no samples.
-    Levels {
-        /// The levels asked for.
-        levels: usize,
-        /// The samples per texel asked for.
-        samples: u32,
-    },
+    /// A prefilter level count outside `[1, 16]`.
+    Levels(usize),
+    /// An importance-sampled prefilter with no samples or more than 2²⁴.
+    Samples(u32),
+    /// A cube to prefilter whose size is not a power of two (its mips must nest).
+    Size(usize),
 }
 
 impl fmt::Display for EnvError {
@@ -69,9 +71,17 @@ impl fmt::Display for EnvError {
                 f,
                 "expected uniform:R,G,B with three finite numbers >= 0, got '{spec}'"
             ),
-            EnvError::Levels { levels, samples } => write!(
+            EnvError::Levels(levels) => {
+                write!(f, "levels must be in [1, 16], got {levels}")
+            }
+            EnvError::Samples(samples) => write!(
                 f,
-                "levels must be in [1, 16] and samples at least 1, got {levels} and {samples}"
+                "samples must be in [1, {}], got {samples}",
+                crate::ibl::MAX_SAMPLES
+            ),
+            EnvError::Size(size) => write!(
+                f,
+                "a cube to prefilter needs a power-of-two size, got {size}"
             ),
         }
     }
@@ -141,6 +151,26 @@ impl Equirect {
             self.pixels[yi * self.width + xi]
         };
         bilinear(at, x0, y0, tx, ty)
+    }
+
+    /// Per-channel minimum, maximum and solid-angle-weighted mean, each pixel weighted by its
+    /// exact solid angle, Δφ (cos θ_top − cos θ_bottom).
+    pub fn stats(&self) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let (mut lo, mut hi, mut sum) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0.0; 3]);
+        let mut total = 0.0;
+        for y in 0..self.height {
+            let band = (PI * y as f64 / self.height as f64).cos()
+                - (PI * (y + 1) as f64 / self.height as f64).cos();
+            for t in &self.pixels[y * self.width..(y + 1) * self.width] {
+                for c in 0..3 {
+                    lo[c] = lo[c].min(t[c] as f64);
+                    hi[c] = hi[c].max(t[c] as f64);
+                    sum[c] += t[c] as f64 * band;
+                }
+                total += band;
+            }
+        }
+        (lo, hi, sum.map(|s| s / total))
     }
 
     /// The image of a cube map, `width` × `width / 2`, by bilinear cube sampling.
@@ -218,15 +248,23 @@ fn square_solid_angle(x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {
 impl Cube {
     /// A cube whose texel centres take `radiance` of their direction.
     pub fn from_fn(size: usize, radiance: impl Fn(DVec3) -> Rgb + Sync) -> Cube {
+        Cube::from_fn_texel(size, |face, x, y| {
+            radiance(Self::texel_direction(size, face, x, y))
+        })
+    }
+
+    /// A cube whose texel (x, y) of `face` takes `texel(face, x, y)`, the faces in parallel.
+    pub(crate) fn from_fn_texel(
+        size: usize,
+        texel: impl Fn(usize, usize, usize) -> Rgb + Sync,
+    ) -> Cube {
         let faces: Vec<Vec<Rgb>> = std::thread::scope(|scope| {
             let handles: Vec<_> = (0..6)
                 .map(|face| {
-                    let radiance = &radiance;
+                    let texel = &texel;
                     scope.spawn(move || {
                         (0..size * size)
-                            .map(|k| {
-                                radiance(Self::texel_direction(size, face, k % size, k / size))
-                            })
+                            .map(|k| texel(face, k % size, k / size))
                             .collect()
                     })
                 })
@@ -242,9 +280,22 @@ impl Cube {
         }
     }
 
-    /// The cube of an equirectangular image, bilinear.
+    /// The cube of an equirectangular image: each texel the mean of the bilinear image over
+    /// its solid angle, read on a grid no coarser than the image's pixels, so that the cube
+    /// keeps the image's mean ([`Equirect::stats`]) however much finer the image is.
     pub fn from_equirect(image: &Equirect, size: usize) -> Cube {
-        Cube::from_fn(size, |d| image.sample(d))
+        // A texel spans at most 2/size radians, read at half a pixel or finer; a pixel spans
+        // at least min(π/h, 2π/w) at the
+        // equator (the image's pixels narrow towards its poles, which hold little area).
+        let pixel = (PI / image.height as f64).min(2.0 * PI / image.width as f64);
+        let readings = (4.0 / size as f64 / pixel).ceil() as usize;
+        Cube::averaged(
+            size,
+            resample::Averaging {
+                base: readings.max(1),
+            },
+            |d| image.sample(d),
+        )
     }
 
     /// The direction through the centre of texel (x, y) of `face`.
@@ -296,24 +347,30 @@ impl Cube {
         bilinear(tap, x0, y0, tx, ty)
     }
 
-    /// Half the size, each texel the mean of four (the next mip level); a 1-texel cube stays.
+    /// Half the size, each texel the solid-angle-weighted mean of the four it covers (the next
+    /// mip level), so that the mean radiance over the sphere is kept; a 1-texel cube stays.
+    /// An odd size drops its last row and column.
     pub fn downsample(&self) -> Cube {
         if self.size == 1 {
             return self.clone();
         }
         let n = self.size / 2;
-        let faces = self.faces.clone().map(|face| {
+        let solid_angle: Vec<f64> = (0..self.size * self.size)
+            .map(|k| Self::texel_solid_angle(self.size, k % self.size, k / self.size))
+            .collect();
+        let faces = self.faces.each_ref().map(|face| {
             let mut out = Vec::with_capacity(n * n);
             for y in 0..n {
                 for x in 0..n {
-                    let mut sum = [0.0f32; 3];
+                    let (mut sum, mut total) = ([0.0f64; 3], 0.0);
                     for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                        let t = face[(2 * y + dy) * self.size + 2 * x + dx];
+                        let k = (2 * y + dy) * self.size + 2 * x + dx;
                         for c in 0..3 {
-                            sum[c] += t[c] * 0.25;
+                            sum[c] += face[k][c] as f64 * solid_angle[k];
                         }
+                        total += solid_angle[k];
                     }
-                    out.push(sum);
+                    out.push(sum.map(|s| (s / total) as f32));
                 }
             }
             out
@@ -351,29 +408,81 @@ impl Cube {
     }
 }
 
+/// The built-in sun: its direction, its disc's angular radius and its disc's radiance.
+const SUN: ([f64; 3], f64, [f64; 3]) = ([0.3, 0.57, -0.76], 1.5, [1000.0, 900.0, 700.0]);
+
 /// Radiance of the built-in environment: a sky from a pale horizon to a deep zenith, a sun of
 /// radiance 1000 (a disc of 1.5° radius at 35° elevation, large enough for a 128-texel cube to
 /// see, with a soft glow), and a warm grey ground.
 pub fn builtin_sky(d: DVec3) -> Rgb {
     let d = d.normalize_or(DVec3::Y);
-    let sun = DVec3::new(0.3, 0.57, -0.76).normalize();
-    let cos_sun = d.dot(sun);
-    let disc = if cos_sun > (1.5f64).to_radians().cos() {
-        1000.0
-    } else {
-        0.0
-    };
-    let glow = 8.0 * ((cos_sun - 1.0) * 40.0).exp();
+    let mut rgb = builtin_sky_without_disc(d);
+    if sun_disc_cosine(d) > SUN.1.to_radians().cos() {
+        for c in 0..3 {
+            rgb[c] += SUN.2[c] as f32;
+        }
+    }
+    rgb
+}
+
+/// The cosine of the angle between unit `d` and the built-in sun.
+fn sun_disc_cosine(d: DVec3) -> f64 {
+    d.dot(DVec3::from(SUN.0).normalize())
+}
+
+/// [`builtin_sky`] without the sun's disc: continuous but at the horizon.
+fn builtin_sky_without_disc(d: DVec3) -> Rgb {
+    let glow = 8.0 * ((sun_disc_cosine(d) - 1.0) * 40.0).exp();
     let rgb = if d.y >= 0.0 {
         let t = d.y.sqrt();
         let horizon = DVec3::new(1.6, 1.7, 1.9);
         let zenith = DVec3::new(0.35, 0.6, 1.4);
-        horizon * (1.0 - t) + zenith * t + DVec3::new(1.0, 0.9, 0.7) * (glow + disc)
+        horizon * (1.0 - t) + zenith * t + DVec3::new(1.0, 0.9, 0.7) * glow
     } else {
         let t = (-d.y).min(1.0);
         DVec3::new(0.35, 0.3, 0.25) * (1.0 - 0.5 * t) + DVec3::splat(1.6 * (1.0 - t).powi(8) * 0.2)
     };
     [rgb.x as f32, rgb.y as f32, rgb.z as f32]
+}
+
+/// The built-in sky as a cube of texel means: the sky read on a 2 × 2 grid per texel (the
+/// horizon falls on texel edges of an even-sized cube), the disc added by the fraction of
+/// each texel near it that it covers, counted on a 64 × 64 grid.
+fn builtin_sky_cube(size: usize) -> Cube {
+    let mut cube = Cube::averaged(size, resample::Averaging { base: 2 }, |d| {
+        builtin_sky_without_disc(d.normalize())
+    });
+    let cos_disc = SUN.1.to_radians().cos();
+    // A texel's centre lies within its circumradius (< 2√2/size radians) of any of its points.
+    let reach = (SUN.1.to_radians() + 2.0 * core::f64::consts::SQRT_2 / size as f64).min(PI);
+    const GRID: usize = 64;
+    for face in 0..6 {
+        for k in 0..size * size {
+            let (x, y) = (k % size, k / size);
+            if sun_disc_cosine(Cube::texel_direction(size, face, x, y)) < reach.cos() {
+                continue;
+            }
+            let s = (size * GRID) as f64;
+            let (mut covered, mut total) = (0.0, 0.0);
+            for j in 0..GRID {
+                for i in 0..GRID {
+                    let x0 = 2.0 * (x * GRID + i) as f64 / s - 1.0;
+                    let y0 = 2.0 * (y * GRID + j) as f64 / s - 1.0;
+                    let w = square_solid_angle(x0, y0, x0 + 2.0 / s, y0 + 2.0 / s);
+                    if sun_disc_cosine(face_direction(face, x0 + 1.0 / s, y0 + 1.0 / s)) > cos_disc
+                    {
+                        covered += w;
+                    }
+                    total += w;
+                }
+            }
+            let texel = &mut cube.faces[face][k];
+            for c in 0..3 {
+                texel[c] += (SUN.2[c] * covered / total) as f32;
+            }
+        }
+    }
+    cube
 }
 
 /// An environment to light with.
@@ -397,9 +506,16 @@ impl Source {
         }
     }
 
-    /// The environment as a cube map of `size`.
+    /// The environment as a cube map of `size`, each texel the mean radiance over its solid
+    /// angle: an image by [`Cube::from_equirect`], the built-in sky with its sun's disc
+    /// integrated apart, so that the cube's mean is the sky's (within 1e-4 at 64 texels and
+    /// more, tests/env.rs).
     pub fn to_cube(&self, size: usize) -> Cube {
-        Cube::from_fn(size, |d| self.radiance(d))
+        match self {
+            Source::Builtin => builtin_sky_cube(size),
+            Source::Uniform(c) => Cube::from_fn(size, |_| *c),
+            Source::Image(e) => Cube::from_equirect(e, size),
+        }
     }
 
     /// `builtin`, `uniform:R,G,B` (each ≥ 0 and finite); a file needs [`load`] (feature `io`).

@@ -13,8 +13,8 @@ pub struct EnvironmentSettings {
     pub size: usize,
     /// Prefiltered levels, roughness 0 to 1 ([`roughness_to_lod`](crate::ibl::roughness_to_lod)).
     pub levels: usize,
-    /// GGX samples per prefiltered texel.
-    pub samples: u32,
+    /// How the levels are prefiltered.
+    pub prefilter: env::PrefilterMethod,
     /// The DFG model of the LUT.
     pub lut_model: DfgModel,
     /// LUT side (baked by quadrature).
@@ -26,7 +26,7 @@ impl Default for EnvironmentSettings {
         EnvironmentSettings {
             size: 128,
             levels: 6,
-            samples: env::PREFILTER_DEFAULT_SAMPLES,
+            prefilter: env::PrefilterMethod::Convolution,
             lut_model: DfgModel::SchlickGgx,
             lut_size: 32,
         }
@@ -69,7 +69,7 @@ pub fn prepare_environment(
         return Err(RenderError::EnvironmentSize(settings.size));
     }
     let cube = source.to_cube(settings.size);
-    let cubes = env::prefilter_owned(cube, settings.levels, settings.samples, &|_| {})
+    let cubes = env::prefilter_owned(cube, settings.levels, settings.prefilter, &|_| {})
         .map_err(RenderError::Env)?;
     let (mut levels, mut texels) = (Vec::new(), Vec::new());
     for c in &cubes {

@@ -14,7 +14,6 @@ pub fn small_env(source: &Source) -> Environment {
     let settings = EnvironmentSettings {
         size: 32,
         levels: 5,
-        samples: 64,
         ..EnvironmentSettings::default()
     };
     prepare_environment(source, &settings).unwrap()
