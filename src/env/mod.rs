@@ -418,8 +418,8 @@ pub fn builtin_sky(d: DVec3) -> Rgb {
     let d = d.normalize_or(DVec3::Y);
     let mut rgb = builtin_sky_without_disc(d);
     if sun_disc_cosine(d) > SUN.1.to_radians().cos() {
-        for c in 0..3 {
-            rgb[c] += SUN.2[c] as f32;
+        for (c, sun) in rgb.iter_mut().zip(SUN.2) {
+            *c += sun as f32;
         }
     }
     rgb
@@ -477,8 +477,8 @@ fn builtin_sky_cube(size: usize) -> Cube {
                 }
             }
             let texel = &mut cube.faces[face][k];
-            for c in 0..3 {
-                texel[c] += (SUN.2[c] * covered / total) as f32;
+            for (c, sun) in texel.iter_mut().zip(SUN.2) {
+                *c += (sun * covered / total) as f32;
             }
         }
     }
