@@ -196,14 +196,8 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
             )))
         }
     };
-    if let PrefilterMethod::ImportanceSampled { samples } = method {
-        if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
-            return Err(refshade::env::EnvError::Samples(samples).into());
-        }
-    }
-    if !args.size.is_power_of_two() {
-        return Err(refshade::env::EnvError::Size(args.size).into());
-    }
+    // The request is checked before the environment is loaded and resampled.
+    refshade::env::check_prefilter(args.size, args.levels, method)?;
     let env = source(&args.env)?;
     let source_mean = match &env {
         refshade::env::Source::Image(image) => Some(image.stats().2),

@@ -16,7 +16,8 @@
 
 use glam::DVec3;
 
-use super::{face_direction, square_solid_angle, Cube, Rgb};
+use super::resample::sub_texels;
+use super::{face_direction, weighted_mean, Cube, Rgb};
 use crate::real::Alpha;
 
 /// A cell is read at its centre once its angular radius is at most this fraction of the
@@ -98,22 +99,7 @@ impl<'a> Pyramid<'a> {
             .ceil()
             .max(MIN_OUTPUT_SIDE.div_ceil(size) as f64)
             .clamp(1.0, 16.0) as usize;
-        let s = (size * q) as f64;
-        let (mut sum, mut total) = ([0.0f64; 3], 0.0);
-        for j in 0..q {
-            for i in 0..q {
-                let x0 = 2.0 * (x * q + i) as f64 / s - 1.0;
-                let y0 = 2.0 * (y * q + j) as f64 / s - 1.0;
-                let w = square_solid_angle(x0, y0, x0 + 2.0 / s, y0 + 2.0 / s);
-                let n = face_direction(face, x0 + 1.0 / s, y0 + 1.0 / s);
-                let c = self.convolve(n, alpha, w);
-                for k in 0..3 {
-                    sum[k] += w * c[k] as f64;
-                }
-                total += w;
-            }
-        }
-        sum.map(|v| (v / total) as f32)
+        weighted_mean(sub_texels(size, face, x, y, q).map(|(n, w)| (w, self.convolve(n, alpha, w))))
     }
 
     /// The convolution at `n` (unit) for a lobe of `alpha`, averaged over an output region
@@ -156,9 +142,7 @@ impl<'a> Pyramid<'a> {
                 let k1 = 1.0 / d2 - 2.0 * mu * beta / (d2 * d);
                 let k2 = -4.0 * beta / (d2 * d) + 6.0 * mu * beta * beta / (d2 * d2);
                 let lap = (1.0 - mu * mu) * k2 - 2.0 * mu * k1;
-                let mut k = mu / d2;
-                k += (solid_angle + out_solid_angle) / 24.0 * lap;
-                k
+                mu / d2 + (solid_angle + out_solid_angle) / 24.0 * lap
             } else {
                 // Across the horizon: the mean of max(μ, 0) for μ spread uniformly over
                 // [μ − Δ, μ + Δ], times the smooth 1/d².

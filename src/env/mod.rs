@@ -22,8 +22,8 @@ mod resample;
 
 pub use irradiance::{irradiance_cube, project_sh9, sh9_irradiance_at};
 pub use prefilter::{
-    level_roughness, prefilter, prefilter_owned, prefilter_texels, PrefilterMethod,
-    PREFILTER_DEFAULT_SAMPLES,
+    check_prefilter, level_roughness, prefilter, prefilter_owned, prefilter_texels,
+    PrefilterMethod, PREFILTER_DEFAULT_SAMPLES,
 };
 
 /// Linear RGB radiance.
@@ -98,6 +98,33 @@ fn lerp_rgb(a: Rgb, b: Rgb, t: f32) -> Rgb {
     ]
 }
 
+/// The weighted mean of radiances, given as (weight, radiance), accumulated in f64.
+fn weighted_mean(items: impl IntoIterator<Item = (f64, Rgb)>) -> Rgb {
+    let (mut sum, mut total) = ([0.0f64; 3], 0.0);
+    for (w, t) in items {
+        for (s, c) in sum.iter_mut().zip(t) {
+            *s += c as f64 * w;
+        }
+        total += w;
+    }
+    sum.map(|s| (s / total) as f32)
+}
+
+/// Per-channel minimum, maximum and weighted mean of radiances given as (weight, radiance).
+fn weighted_stats(items: impl IntoIterator<Item = (f64, Rgb)>) -> ([f64; 3], [f64; 3], [f64; 3]) {
+    let (mut lo, mut hi, mut sum) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0.0; 3]);
+    let mut total = 0.0;
+    for (w, t) in items {
+        for c in 0..3 {
+            lo[c] = lo[c].min(t[c] as f64);
+            hi[c] = hi[c].max(t[c] as f64);
+            sum[c] += t[c] as f64 * w;
+        }
+        total += w;
+    }
+    (lo, hi, sum.map(|s| s / total))
+}
+
 /// The bilinear blend of the four taps at (x0, y0) … (x0 + 1, y0 + 1) with weights (tx, ty).
 fn bilinear(tap: impl Fn(f64, f64) -> Rgb, x0: f64, y0: f64, tx: f32, ty: f32) -> Rgb {
     let top = lerp_rgb(tap(x0, y0), tap(x0 + 1.0, y0), tx);
@@ -156,21 +183,16 @@ impl Equirect {
     /// Per-channel minimum, maximum and solid-angle-weighted mean, each pixel weighted by its
     /// exact solid angle, Δφ (cos θ_top − cos θ_bottom).
     pub fn stats(&self) -> ([f64; 3], [f64; 3], [f64; 3]) {
-        let (mut lo, mut hi, mut sum) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0.0; 3]);
-        let mut total = 0.0;
-        for y in 0..self.height {
-            let band = (PI * y as f64 / self.height as f64).cos()
-                - (PI * (y + 1) as f64 / self.height as f64).cos();
-            for t in &self.pixels[y * self.width..(y + 1) * self.width] {
-                for c in 0..3 {
-                    lo[c] = lo[c].min(t[c] as f64);
-                    hi[c] = hi[c].max(t[c] as f64);
-                    sum[c] += t[c] as f64 * band;
-                }
-                total += band;
-            }
-        }
-        (lo, hi, sum.map(|s| s / total))
+        weighted_stats(
+            self.pixels
+                .chunks(self.width)
+                .enumerate()
+                .flat_map(|(y, row)| {
+                    let band = (PI * y as f64 / self.height as f64).cos()
+                        - (PI * (y + 1) as f64 / self.height as f64).cos();
+                    row.iter().map(move |&t| (band, t))
+                }),
+        )
     }
 
     /// The image of a cube map, `width` × `width / 2`, by bilinear cube sampling.
@@ -285,17 +307,11 @@ impl Cube {
     /// keeps the image's mean ([`Equirect::stats`]) however much finer the image is.
     pub fn from_equirect(image: &Equirect, size: usize) -> Cube {
         // A texel spans at most 2/size radians, read at half a pixel or finer; a pixel spans
-        // at least min(π/h, 2π/w) at the
-        // equator (the image's pixels narrow towards its poles, which hold little area).
+        // at least min(π/h, 2π/w) at the equator (the image's pixels narrow towards its
+        // poles, which hold little area).
         let pixel = (PI / image.height as f64).min(2.0 * PI / image.width as f64);
         let readings = (4.0 / size as f64 / pixel).ceil() as usize;
-        Cube::averaged(
-            size,
-            resample::Averaging {
-                base: readings.max(1),
-            },
-            |d| image.sample(d),
-        )
+        Cube::averaged(size, readings.max(1), |d| image.sample(d))
     }
 
     /// The direction through the centre of texel (x, y) of `face`.
@@ -362,15 +378,12 @@ impl Cube {
             let mut out = Vec::with_capacity(n * n);
             for y in 0..n {
                 for x in 0..n {
-                    let (mut sum, mut total) = ([0.0f64; 3], 0.0);
-                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                        let k = (2 * y + dy) * self.size + 2 * x + dx;
-                        for c in 0..3 {
-                            sum[c] += face[k][c] as f64 * solid_angle[k];
-                        }
-                        total += solid_angle[k];
-                    }
-                    out.push(sum.map(|s| (s / total) as f32));
+                    out.push(weighted_mean([(0, 0), (1, 0), (0, 1), (1, 1)].map(
+                        |(dx, dy)| {
+                            let k = (2 * y + dy) * self.size + 2 * x + dx;
+                            (solid_angle[k], face[k])
+                        },
+                    )));
                 }
             }
             out
@@ -394,17 +407,7 @@ impl Cube {
 
     /// Per-channel minimum, maximum and solid-angle-weighted mean.
     pub fn stats(&self) -> ([f64; 3], [f64; 3], [f64; 3]) {
-        let (mut lo, mut hi, mut sum) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0.0; 3]);
-        let mut total = 0.0;
-        for (_, w, t) in self.texels() {
-            for c in 0..3 {
-                lo[c] = lo[c].min(t[c] as f64);
-                hi[c] = hi[c].max(t[c] as f64);
-                sum[c] += t[c] as f64 * w;
-            }
-            total += w;
-        }
-        (lo, hi, sum.map(|s| s / total))
+        weighted_stats(self.texels().map(|(_, w, t)| (w, t)))
     }
 }
 
@@ -449,9 +452,7 @@ fn builtin_sky_without_disc(d: DVec3) -> Rgb {
 /// horizon falls on texel edges of an even-sized cube), the disc added by the fraction of
 /// each texel near it that it covers, counted on a 64 × 64 grid.
 fn builtin_sky_cube(size: usize) -> Cube {
-    let mut cube = Cube::averaged(size, resample::Averaging { base: 2 }, |d| {
-        builtin_sky_without_disc(d.normalize())
-    });
+    let mut cube = Cube::averaged(size, 2, |d| builtin_sky_without_disc(d.normalize()));
     let cos_disc = SUN.1.to_radians().cos();
     // A texel's centre lies within its circumradius (< 2√2/size radians) of any of its points.
     let reach = (SUN.1.to_radians() + 2.0 * core::f64::consts::SQRT_2 / size as f64).min(PI);
@@ -462,19 +463,12 @@ fn builtin_sky_cube(size: usize) -> Cube {
             if sun_disc_cosine(Cube::texel_direction(size, face, x, y)) < reach.cos() {
                 continue;
             }
-            let s = (size * GRID) as f64;
             let (mut covered, mut total) = (0.0, 0.0);
-            for j in 0..GRID {
-                for i in 0..GRID {
-                    let x0 = 2.0 * (x * GRID + i) as f64 / s - 1.0;
-                    let y0 = 2.0 * (y * GRID + j) as f64 / s - 1.0;
-                    let w = square_solid_angle(x0, y0, x0 + 2.0 / s, y0 + 2.0 / s);
-                    if sun_disc_cosine(face_direction(face, x0 + 1.0 / s, y0 + 1.0 / s)) > cos_disc
-                    {
-                        covered += w;
-                    }
-                    total += w;
+            for (d, w) in resample::sub_texels(size, face, x, y, GRID) {
+                if sun_disc_cosine(d) > cos_disc {
+                    covered += w;
                 }
+                total += w;
             }
             let texel = &mut cube.faces[face][k];
             for (c, sun) in texel.iter_mut().zip(SUN.2) {

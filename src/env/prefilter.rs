@@ -56,11 +56,18 @@ pub fn prefilter(
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Cube>, EnvError> {
     // The request is checked before the environment is copied.
-    check(env, levels, method)?;
+    check_prefilter(env.size, levels, method)?;
     prefilter_owned(env.clone(), levels, method, progress)
 }
 
-fn check(env: &Cube, levels: usize, method: PrefilterMethod) -> Result<(), EnvError> {
+/// The checks [`prefilter`] makes of its request, for a caller that would rather make them
+/// before it builds the cube of `size`: `levels` in `[1, 16]`, 1 to 2²⁴ samples for
+/// [`PrefilterMethod::ImportanceSampled`], and a power-of-two `size`.
+pub fn check_prefilter(
+    size: usize,
+    levels: usize,
+    method: PrefilterMethod,
+) -> Result<(), EnvError> {
     if levels == 0 || levels > 16 {
         return Err(EnvError::Levels(levels));
     }
@@ -69,8 +76,8 @@ fn check(env: &Cube, levels: usize, method: PrefilterMethod) -> Result<(), EnvEr
             return Err(EnvError::Samples(samples));
         }
     }
-    if !env.size.is_power_of_two() {
-        return Err(EnvError::Size(env.size));
+    if !size.is_power_of_two() {
+        return Err(EnvError::Size(size));
     }
     Ok(())
 }
@@ -85,7 +92,7 @@ pub fn prefilter_owned(
     method: PrefilterMethod,
     progress: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Cube>, EnvError> {
-    check(&env, levels, method)?;
+    check_prefilter(env.size, levels, method)?;
     let done = AtomicUsize::new(0);
     let tick = || {
         let n_done = done.fetch_add(1, Ordering::Relaxed) + 1;

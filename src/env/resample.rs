@@ -7,40 +7,39 @@
 
 use glam::DVec3;
 
-use super::{face_direction, square_solid_angle, Cube, Rgb};
+use super::{face_direction, square_solid_angle, weighted_mean, Cube, Rgb};
 
-/// How a texel is averaged: read at the centres of a `base` × `base` grid of cells over it,
-/// each weighted by its exact solid angle.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Averaging {
-    pub base: usize,
+/// The centre directions and exact solid angles of a `q` × `q` grid of squares over texel
+/// (x, y) of `face` of a cube of `size`, row by row.
+pub(super) fn sub_texels(
+    size: usize,
+    face: usize,
+    x: usize,
+    y: usize,
+    q: usize,
+) -> impl Iterator<Item = (DVec3, f64)> {
+    let side = 2.0 / (size * q) as f64;
+    (0..q * q).map(move |k| {
+        let x0 = (x * q + k % q) as f64 * side - 1.0;
+        let y0 = (y * q + k / q) as f64 * side - 1.0;
+        (
+            face_direction(face, x0 + 0.5 * side, y0 + 0.5 * side),
+            square_solid_angle(x0, y0, x0 + side, y0 + side),
+        )
+    })
 }
 
 impl Cube {
-    /// A cube each of whose texels is the mean of `radiance` over its solid angle.
+    /// A cube each of whose texels is the mean of `radiance` over its solid angle, read at
+    /// the centres of a `readings` × `readings` grid of squares over it ([`sub_texels`]),
+    /// each weighted by its exact solid angle.
     pub(super) fn averaged(
         size: usize,
-        averaging: Averaging,
+        readings: usize,
         radiance: impl Fn(DVec3) -> Rgb + Sync,
     ) -> Cube {
-        let s = size as f64;
-        let cell = |face: usize, x: usize, y: usize| -> Rgb {
-            let n = (s * averaging.base as f64).recip();
-            let (mut sum, mut total) = ([0.0f64; 3], 0.0);
-            for j in 0..averaging.base {
-                for i in 0..averaging.base {
-                    let x0 = 2.0 * ((x * averaging.base + i) as f64 * n) - 1.0;
-                    let y0 = 2.0 * ((y * averaging.base + j) as f64 * n) - 1.0;
-                    let w = square_solid_angle(x0, y0, x0 + 2.0 * n, y0 + 2.0 * n);
-                    let r = radiance(face_direction(face, x0 + n, y0 + n));
-                    for c in 0..3 {
-                        sum[c] += r[c] as f64 * w;
-                    }
-                    total += w;
-                }
-            }
-            sum.map(|v| (v / total) as f32)
-        };
-        Cube::from_fn_texel(size, cell)
+        Cube::from_fn_texel(size, |face, x, y| {
+            weighted_mean(sub_texels(size, face, x, y, readings).map(|(d, w)| (w, radiance(d))))
+        })
     }
 }
