@@ -154,6 +154,11 @@ pub fn all() -> String {
 /// bindings and its entry point `refshade_render`), so it is not in [`Module::ALL`].
 pub const RENDER_KERNEL: &str = include_str!("../shaders/render.wgsl");
 
+/// `shaders/prefilter.wgsl`, the GPU twin of the prefilter's convolution
+/// (`refshade::gpu::Gpu::prefilter`): not a library module (it declares bindings and its
+/// entry point `refshade_prefilter`), so it is not in [`Module::ALL`].
+pub const PREFILTER_KERNEL: &str = include_str!("../shaders/prefilter.wgsl");
+
 /// The renderer's whole shader: the shade and blend modules with their dependencies, then
 /// [`RENDER_KERNEL`].
 pub fn render_kernel() -> String {

@@ -228,22 +228,46 @@ fn convolution_follows_the_funk_hecke_closed_form_texel_by_texel() {
         let alpha = env::level_roughness(k, 6).powi(2);
         let l1 = funk_hecke(alpha, |mu| mu);
         let l2 = funk_hecke(alpha, |mu| 0.5 * (3.0 * mu * mu - 1.0));
+        let closed_form = |n: DVec3| 1.0 + l1 * (0.5 * n.y + 0.3 * n.x) - 0.2 * l2 * n.z * n.x;
         let mut worst = 0.0f64;
-        for (n, _, t) in level.texels() {
-            let want = 1.0 + l1 * (0.5 * n.y + 0.3 * n.x) - 0.2 * l2 * n.z * n.x;
-            worst = worst.max((t[0] as f64 - want).abs() / want);
+        for (face, texels) in level.faces.iter().enumerate() {
+            for (i, t) in texels.iter().enumerate() {
+                let want = texel_mean(
+                    level.size,
+                    face,
+                    i % level.size,
+                    i / level.size,
+                    closed_form,
+                );
+                worst = worst.max((t[0] as f64 - want).abs() / want);
+            }
         }
         println!("level {k}: λ₁ {l1:.6}, λ₂ {l2:.6}, worst relative error {worst:.2e}");
-        // A texel's value is its area mean, the closed form its centre's: they differ by
-        // about ΔΩ/24 of the curvature, 1e-3 at the 2-texel level.
-        // Measured: 3.3e-3, 1.5e-2, 2.6e-2, 3.0e-2 and 6.2e-2 at levels 1 to 5 (the last two
-        // of 4 and 2 texels a side, whose area means stand apart from centres). The tail's coarse cells read the
-        // kernel at their centres times their mean radiance, which misses the covariance of
-        // the two across a cell (first order in the cell's size; Karis's estimator at 4096
-        // samples is within 1e-3 here, the energy tests above are what the convolution wins).
-        let bound = [0.0, 4e-3, 2e-2, 3.3e-2, 3.7e-2, 8e-2][k];
+        // Measured: 2.9e-3, 1.4e-2, 2.2e-2, 1.7e-2 and 1.5e-2 at levels 1 to 5. The tail's coarse
+        // cells read the kernel at their centres times their mean radiance, which misses the
+        // covariance of the two across a cell (Karis's estimator at 4096 samples is within 1e-3
+        // here; the energy tests above are what the convolution wins).
+        let bound = [0.0, 4e-3, 2e-2, 3e-2, 2.5e-2, 2e-2][k];
         assert!(worst < bound, "level {k}: {worst}");
     }
+}
+
+/// The solid-angle mean of `f` over texel (x, y) of `face` of a cube of `size`, by the
+/// midpoint rule on a 32 × 32 grid with the face's area element (1 + s² + t²)^(−3/2).
+fn texel_mean(size: usize, face: usize, x: usize, y: usize, f: impl Fn(DVec3) -> f64) -> f64 {
+    let q = 32;
+    let side = 2.0 / (size * q) as f64;
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for j in 0..q {
+        for i in 0..q {
+            let sc = (x * q + i) as f64 * side - 1.0 + 0.5 * side;
+            let tc = (y * q + j) as f64 * side - 1.0 + 0.5 * side;
+            let w = (1.0 + sc * sc + tc * tc).powf(-1.5);
+            sum += w * f(face_direction(face, sc, tc));
+            weight += w;
+        }
+    }
+    sum / weight
 }
 
 /// An equirectangular sky of 0.25 with a disc of `radiance` and angular radius `radius_deg`

@@ -148,6 +148,10 @@ pub struct PrefilterArgs {
     /// GGX samples per texel of --method importance-sampled (default 256).
     #[arg(long)]
     samples: Option<u32>,
+    /// Convolve on a GPU with the library's WGSL (shaders/prefilter.wgsl; --method
+    /// convolution).
+    #[arg(long)]
+    gpu: bool,
     /// Directory for level_<l>.exr and sh9.json.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -196,8 +200,17 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
             )))
         }
     };
+    if args.gpu && method != PrefilterMethod::Convolution {
+        return Err(CliError::Usage(
+            "--gpu convolves: drop --method importance-sampled".into(),
+        ));
+    }
     // The request is checked before the environment is loaded and resampled.
     refshade::env::check_prefilter(args.size, args.levels, method)?;
+    let gpu = args
+        .gpu
+        .then(|| crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string())))
+        .transpose()?;
     let env = source(&args.env)?;
     let source_mean = match &env {
         refshade::env::Source::Image(image) => Some(image.stats().2),
@@ -206,12 +219,17 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
     };
     let cube = env.to_cube(args.size);
     let total = refshade::env::prefilter_texels(args.size, args.levels);
-    let levels = refshade::env::prefilter_owned(
-        cube,
-        args.levels,
-        method,
-        &progress(total, "prefiltered texels"),
-    )?;
+    let levels = match &gpu {
+        Some(gpu) => gpu
+            .prefilter(cube, args.levels, &progress(total, "prefiltered texels"))
+            .map_err(|e| CliError::Gpu(e.to_string()))?,
+        None => refshade::env::prefilter_owned(
+            cube,
+            args.levels,
+            method,
+            &progress(total, "prefiltered texels"),
+        )?,
+    };
     let sh = refshade::env::project_sh9(&levels[0]);
     let up =
         refshade::env::sh9_irradiance_at(&sh, glam::DVec3::Y).map(|e| e / std::f64::consts::PI);

@@ -73,6 +73,15 @@ mod nogpu {
             match *self {}
         }
 
+        pub fn prefilter(
+            &self,
+            _: refshade::env::Cube,
+            _: usize,
+            _: &dyn Fn(usize),
+        ) -> Result<Vec<refshade::env::Cube>, NoGpu> {
+            match *self {}
+        }
+
         pub fn render(
             &self,
             _: &Scene,

@@ -346,6 +346,11 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
             ],
             "LUT size must be in [1, 4096]",
         ),
+        (
+            &["prefilter", "--gpu", "--method", "importance-sampled"],
+            "--gpu convolves",
+        ),
+        (&["prefilter", "--gpu", "--size", "48"], "power-of-two size"),
     ];
     for (args, expected) in bad {
         let out = refshade(args);

@@ -358,3 +358,51 @@ fn the_gpu_lut_bake_matches_the_cpu_quadrature_within_its_monte_carlo_bound() {
     assert!(gpu.bake_lut(DfgModel::SchlickGgx, 0, 16).is_err());
     assert!(gpu.bake_lut(DfgModel::SchlickGgx, 8, 0).is_err());
 }
+
+#[test]
+fn the_gpu_prefilter_matches_the_cpu_convolution_texel_by_texel() {
+    // shaders/prefilter.wgsl walks the same cells and output points as the CPU's convolution
+    // with the kernel in f32: the built-in sky (its sun a sharp disc) and a smooth
+    // environment, 32 texels and 6 levels, every texel of every level compared; a uniform
+    // environment comes back to rounding, and bad requests are refused.
+    use refshade::env::{self, Cube, PrefilterMethod, Source};
+    let Some(gpu) = adapter() else { return };
+    let smooth = Cube::from_fn(32, |d| {
+        let v = 1.0 + 0.5 * d.y + 0.3 * d.x - 0.2 * d.z * d.x;
+        [v as f32, (2.0 * v) as f32, 0.5]
+    });
+    for (name, cube) in [("builtin", Source::Builtin.to_cube(32)), ("smooth", smooth)] {
+        let on_cpu = env::prefilter(&cube, 6, PrefilterMethod::Convolution, &|_| {}).unwrap();
+        let on_gpu = gpu.prefilter(cube, 6, &|_| {}).unwrap();
+        for (level, (g, c)) in on_gpu.iter().zip(&on_cpu).enumerate() {
+            assert_eq!(g.size, c.size);
+            let mut worst = 0.0f64;
+            for (gf, cf) in g.faces.iter().zip(&c.faces) {
+                for (gt, ct) in gf.iter().zip(cf) {
+                    for k in 0..3 {
+                        let (a, b) = (gt[k] as f64, ct[k] as f64);
+                        worst = worst.max((a - b).abs() / b.abs().max(1e-3));
+                    }
+                }
+            }
+            println!("{name} level {level}: GPU/CPU max relative difference {worst:.2e}");
+            // Measured on lavapipe: 1.2e-4 and 2.6e-4 at levels 1 and 2 (a cell at the split
+            // threshold split on one side and read whole on the other, f32 against f64),
+            // 1e-7 elsewhere. Bound: 5e-4, far below the convolution's own error.
+            assert!(worst < 5e-4, "{name} level {level}: {worst:.2e}");
+        }
+    }
+    let flat = Cube::from_fn(8, |_| [1.0; 3]);
+    assert!(gpu.prefilter(flat.clone(), 0, &|_| {}).is_err());
+    assert!(gpu
+        .prefilter(Cube::from_fn(6, |_| [1.0; 3]), 2, &|_| {})
+        .is_err());
+    let uniform = gpu.prefilter(flat, 4, &|_| {}).unwrap();
+    for level in &uniform {
+        for face in &level.faces {
+            for t in face {
+                assert!(t.iter().all(|c| (c - 1.0).abs() < 1e-6), "{t:?}");
+            }
+        }
+    }
+}

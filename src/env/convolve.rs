@@ -42,7 +42,7 @@ type FaceTable = Vec<[f32; 4]>;
 
 /// The source mips of the convolution: level 0 borrowed, each coarser one the solid-angle
 /// mean of four texels of the one before ([`Cube::downsample`]).
-pub(super) struct Pyramid<'a> {
+pub(crate) struct Pyramid<'a> {
     base: &'a Cube,
     coarser: Vec<Cube>,
     tables: Vec<FaceTable>,
@@ -50,7 +50,7 @@ pub(super) struct Pyramid<'a> {
 
 impl<'a> Pyramid<'a> {
     /// The mips of `base`, whose size is a power of two, down to one texel a face.
-    pub(super) fn new(base: &'a Cube) -> Pyramid<'a> {
+    pub(crate) fn new(base: &'a Cube) -> Pyramid<'a> {
         debug_assert!(base.size.is_power_of_two());
         let mut coarser: Vec<Cube> = Vec::new();
         while coarser.last().unwrap_or(base).size > 1 {
@@ -82,10 +82,7 @@ impl<'a> Pyramid<'a> {
     }
 
     /// Texel (x, y) of `face` of a level of `size` for a lobe of `alpha`: the solid-angle
-    /// mean of the convolution over the texel, read on a grid of q × q points where the
-    /// texel is wide against the lobe (q = ⌈radius / (OUTPUT_REFINE · width)⌉) and with at
-    /// least [`MIN_OUTPUT_SIDE`] points along a face, since the mean of a coarse level is the
-    /// quadrature of its texels.
+    /// mean of the convolution over the texel, read at its [`output_points`].
     pub(super) fn texel(
         &self,
         size: usize,
@@ -94,12 +91,42 @@ impl<'a> Pyramid<'a> {
         y: usize,
         alpha: Alpha<f64>,
     ) -> Rgb {
-        let radius = core::f64::consts::SQRT_2 / size as f64;
-        let q = (radius / (OUTPUT_REFINE * 2.0 * alpha.0))
-            .ceil()
-            .max(MIN_OUTPUT_SIDE.div_ceil(size) as f64)
-            .clamp(1.0, 16.0) as usize;
-        weighted_mean(sub_texels(size, face, x, y, q).map(|(n, w)| (w, self.convolve(n, alpha, w))))
+        weighted_mean(
+            output_points(size, face, x, y, alpha).map(|(n, w)| (w, self.convolve(n, alpha, w))),
+        )
+    }
+
+    /// The mip the traversal starts from: the one of [`TOP_SIZE`] texels a side, or the
+    /// source itself if it is smaller.
+    pub(crate) fn top(&self) -> usize {
+        self.len().saturating_sub(1).min(
+            self.base
+                .size
+                .trailing_zeros()
+                .saturating_sub(TOP_SIZE.trailing_zeros()) as usize,
+        )
+    }
+
+    /// The mips and their face tables as a GPU reads them (`shaders/prefilter.wgsl`): every
+    /// mip's texels face by face, every mip's table, and per mip (its first texel, its first
+    /// table entry, its size, 0).
+    #[cfg(feature = "gpu")]
+    pub(crate) fn flatten(&self) -> (Vec<[f32; 4]>, Vec<[f32; 4]>, Vec<[u32; 4]>) {
+        let (mut texels, mut tables, mut mips) = (Vec::new(), Vec::new(), Vec::new());
+        for m in 0..self.len() {
+            let cube = self.mip(m);
+            mips.push([
+                texels.len() as u32,
+                tables.len() as u32,
+                cube.size as u32,
+                0,
+            ]);
+            for face in &cube.faces {
+                texels.extend(face.iter().map(|t| [t[0], t[1], t[2], 0.0]));
+            }
+            tables.extend_from_slice(&self.tables[m]);
+        }
+        (texels, tables, mips)
     }
 
     /// The convolution at `n` (unit) for a lobe of `alpha`, averaged over an output region
@@ -108,12 +135,7 @@ impl<'a> Pyramid<'a> {
         let a2 = alpha.0 * alpha.0;
         // The lobe's width in l: its half maximum lies at about 1.3 α from its peak.
         let width = 2.0 * alpha.0;
-        let top = self.len().saturating_sub(1).min(
-            self.base
-                .size
-                .trailing_zeros()
-                .saturating_sub(TOP_SIZE.trailing_zeros()) as usize,
-        );
+        let top = self.top();
         let (mut sum, mut weight) = ([0.0f64; 3], 0.0f64);
         // Cells still to visit: (mip, face, x, y). At most three siblings wait per level.
         let mut stack: Vec<(u8, u8, u16, u16)> = Vec::with_capacity(64);
@@ -181,6 +203,25 @@ impl<'a> Pyramid<'a> {
         }
         sum.map(|s| (s / weight.max(f64::MIN_POSITIVE)) as f32)
     }
+}
+
+/// The points texel (x, y) of `face` of a level of `size` for a lobe of `alpha` is read at,
+/// with their solid angles: a q × q grid where the texel is wide against the lobe
+/// (q = ⌈radius / (OUTPUT_REFINE · width)⌉), with at least [`MIN_OUTPUT_SIDE`] points along
+/// a face, since the mean of a coarse level is the quadrature of its texels.
+pub(crate) fn output_points(
+    size: usize,
+    face: usize,
+    x: usize,
+    y: usize,
+    alpha: Alpha<f64>,
+) -> impl Iterator<Item = (DVec3, f64)> {
+    let radius = core::f64::consts::SQRT_2 / size as f64;
+    let q = (radius / (OUTPUT_REFINE * 2.0 * alpha.0))
+        .ceil()
+        .max(MIN_OUTPUT_SIDE.div_ceil(size) as f64)
+        .clamp(1.0, 16.0) as usize;
+    sub_texels(size, face, x, y, q)
 }
 
 /// The direction on `face` of the face-coordinate direction (a, b, c) = (sc, tc, 1)/r

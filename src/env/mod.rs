@@ -15,9 +15,9 @@ use std::fmt;
 
 use glam::{DVec2, DVec3};
 
-mod convolve;
+pub(crate) mod convolve;
 mod irradiance;
-mod prefilter;
+pub(crate) mod prefilter;
 mod resample;
 
 pub use irradiance::{irradiance_cube, project_sh9, sh9_irradiance_at};
@@ -99,7 +99,7 @@ fn lerp_rgb(a: Rgb, b: Rgb, t: f32) -> Rgb {
 }
 
 /// The weighted mean of radiances, given as (weight, radiance), accumulated in f64.
-fn weighted_mean(items: impl IntoIterator<Item = (f64, Rgb)>) -> Rgb {
+pub(crate) fn weighted_mean(items: impl IntoIterator<Item = (f64, Rgb)>) -> Rgb {
     let (mut sum, mut total) = ([0.0f64; 3], 0.0);
     for (w, t) in items {
         for (s, c) in sum.iter_mut().zip(t) {

@@ -22,6 +22,13 @@ pub fn level_roughness(level: usize, levels: usize) -> f64 {
     }
 }
 
+/// The GGX α of level `level` of `levels`: that of [`level_roughness`], at least 10⁻⁴.
+pub(crate) fn level_alpha(level: usize, levels: usize) -> Alpha<f64> {
+    let roughness = Roughness(level_roughness(level, levels));
+    debug_assert_eq!(roughness_to_lod(roughness, levels as u32), level as f64);
+    Alpha(roughness.alpha().0.max(1e-4))
+}
+
 /// Samples per texel of [`PrefilterMethod::ImportanceSampled`] by default.
 pub const PREFILTER_DEFAULT_SAMPLES: u32 = 256;
 
@@ -105,9 +112,7 @@ pub fn prefilter_owned(
         let pyramid = Pyramid::new(&env);
         for level in 1..levels {
             let size = (env.size >> level).max(1);
-            let roughness = Roughness(level_roughness(level, levels));
-            debug_assert_eq!(roughness_to_lod(roughness, levels as u32), level as f64);
-            let alpha = Alpha(roughness.alpha().0.max(1e-4));
+            let alpha = level_alpha(level, levels);
             let cube = match method {
                 PrefilterMethod::Convolution => Cube::from_fn_texel(size, |face, x, y| {
                     tick();
