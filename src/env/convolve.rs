@@ -40,6 +40,17 @@ const TOP_SIZE: usize = 4;
 /// coordinates, (sc, tc, 1) / |(sc, tc, 1)|, and its solid angle. The six faces share it.
 type FaceTable = Vec<[f32; 4]>;
 
+/// The pyramid as `shaders/prefilter.wgsl` binds it.
+#[cfg(feature = "gpu")]
+pub(crate) struct Flat {
+    /// Every mip's texels face by face, row by row (radiance, 0).
+    pub texels: Vec<[f32; 4]>,
+    /// Every mip's face table.
+    pub tables: Vec<[f32; 4]>,
+    /// Per mip: its first texel, its first table entry, its size, 0.
+    pub mips: Vec<[u32; 4]>,
+}
+
 /// The source mips of the convolution: level 0 borrowed, each coarser one the solid-angle
 /// mean of four texels of the one before ([`Cube::downsample`]).
 pub(crate) struct Pyramid<'a> {
@@ -107,11 +118,9 @@ impl<'a> Pyramid<'a> {
         )
     }
 
-    /// The mips and their face tables as a GPU reads them (`shaders/prefilter.wgsl`): every
-    /// mip's texels face by face, every mip's table, and per mip (its first texel, its first
-    /// table entry, its size, 0).
+    /// The mips and their face tables as a GPU reads them (`shaders/prefilter.wgsl`).
     #[cfg(feature = "gpu")]
-    pub(crate) fn flatten(&self) -> (Vec<[f32; 4]>, Vec<[f32; 4]>, Vec<[u32; 4]>) {
+    pub(crate) fn flatten(&self) -> Flat {
         let (mut texels, mut tables, mut mips) = (Vec::new(), Vec::new(), Vec::new());
         for m in 0..self.len() {
             let cube = self.mip(m);
@@ -126,7 +135,11 @@ impl<'a> Pyramid<'a> {
             }
             tables.extend_from_slice(&self.tables[m]);
         }
-        (texels, tables, mips)
+        Flat {
+            texels,
+            tables,
+            mips,
+        }
     }
 
     /// The convolution at `n` (unit) for a lobe of `alpha`, averaged over an output region

@@ -111,7 +111,11 @@ impl Gpu {
         let mut out = Vec::with_capacity(levels);
         {
             let pyramid = Pyramid::new(&env);
-            let (texels, tables, mips) = pyramid.flatten();
+            let crate::env::convolve::Flat {
+                texels,
+                tables,
+                mips,
+            } = pyramid.flatten();
             let limit = self.device.limits().max_storage_buffer_binding_size;
             let bytes = (texels.len() * 16) as u64;
             if bytes > limit {
