@@ -203,3 +203,28 @@ fn quadrature_lut_is_within_1e6_of_an_independent_quadrature() {
         );
     }
 }
+
+#[test]
+fn the_quadrature_reaches_the_mirror_limit_as_roughness_vanishes() {
+    // As α → 0 both models' G2 → 1 and the lobe is the mirror direction, where v·h = n·v:
+    // scale = 1 − (1 − n·v)⁵, bias = (1 − n·v)⁵. A texel of roughness 1.2e-4 is the first
+    // row of a 4096 LUT; Schlick's k = r²/2 keeps it k/n·v (2.4e-7 here) from the limit.
+    for &model in DfgModel::ALL {
+        for nv in [0.03, 0.2, 0.5, 0.9, 1.0] {
+            let fc = (1.0f64 - nv).powi(5);
+            for r in [0.0, 1.2e-4] {
+                let [s, b] = refshade::lut::dfg_quadrature(
+                    nv,
+                    r,
+                    model,
+                    refshade::lut::LUT_QUADRATURE_ORDER,
+                );
+                assert!(
+                    (s - (1.0 - fc)).abs() < 1e-6 && (b - fc).abs() < 1e-6,
+                    "{} n·v {nv} r {r}: ({s}, {b})",
+                    model.name()
+                );
+            }
+        }
+    }
+}

@@ -12,6 +12,7 @@
 use crate::ibl::{dfg, DfgModel, MAX_SAMPLES};
 use crate::real::Roughness;
 
+pub mod audit;
 mod quadrature;
 pub use quadrature::{dfg_quadrature, dfg_quadrature_nodes, LUT_QUADRATURE_ORDER};
 

@@ -35,7 +35,9 @@ fn phi_nodes(n_dot_v: f64, rule: &[(f64, f64)]) -> Vec<(f64, f64)> {
 fn theta_breaks(alpha: f64, end: f64, end_width: f64, out: &mut Vec<f64>) {
     out.clear();
     out.push(0.0);
-    let mut t = alpha.max(1e-7) / 4.0;
+    // α is at least ALPHA_FLOOR (View::new): the first panel is a quarter of the lobe
+    // however narrow, so that a mirror-like texel is as well resolved as a rough one.
+    let mut t = alpha.max(crate::brdf::ALPHA_FLOOR) / 4.0;
     while t < end {
         out.push(t);
         t *= 2.0;
