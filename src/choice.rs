@@ -1,5 +1,6 @@
 //! Choices: the enums that a WGSL twin receives as a `u32` code (tone mapper, transfer,
-//! normal-map convention, light kind, DFG model).
+//! normal-map convention, light kind, DFG model), and the other named choices whose words
+//! the command line prints and reads (the LUT audit's layouts).
 //!
 //! Each is declared once with `choice!`: its variants in code order, each
 //! with the name the command line and the catalogue use. The code is the variant's

@@ -29,9 +29,51 @@ pub struct LutArgs {
     /// Bake on a GPU with the library's WGSL `dfg` (Monte Carlo; --samples per texel).
     #[arg(long)]
     gpu: bool,
-    /// The output file; its extension picks the format: .csv, .exr or .png.
+    /// Write a .ktx2 output as R16G16_SFLOAT instead of R32G32_SFLOAT.
     #[arg(long)]
-    out: PathBuf,
+    half: bool,
+    /// The output file; its extension picks the format: .csv, .exr, .png or .ktx2.
+    #[arg(long, required_unless_present = "audit", conflicts_with = "audit")]
+    out: Option<PathBuf>,
+    /// Audit a third-party LUT instead of baking one: find its layout, fit its model and
+    /// measure its error against the converged integral. FILE: .png (8 or 16 bit), .exr,
+    /// .hdr, .ktx2, or raw little-endian f16/f32 with --dims and --channels.
+    #[arg(long, value_name = "FILE")]
+    audit: Option<PathBuf>,
+    /// The dimensions of a raw --audit file, WIDTHxHEIGHT.
+    #[arg(long, requires = "audit")]
+    dims: Option<String>,
+    /// The channels per texel of a raw --audit file.
+    #[arg(long, requires = "audit")]
+    channels: Option<usize>,
+    /// Print the audit as one JSON object.
+    #[arg(long, requires = "audit")]
+    json: bool,
+    /// Write the audit's per-texel error as a grey PNG (black 1e-8, white 1e-1, log scale).
+    #[arg(long, requires = "audit", value_name = "PNG")]
+    error_map: Option<PathBuf>,
+}
+
+/// Checks an output path before the work: its extension one of `extensions` and its
+/// directory there.
+pub fn check_output(path: &Path, extensions: &[&str]) -> Result<(), CliError> {
+    let ext = extension(path);
+    if !extensions.contains(&ext.as_str()) {
+        let list: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+        return Err(CliError::Usage(format!(
+            "{}: expected a {} file",
+            path.display().to_string().escape_debug(),
+            list.join(", ")
+        )));
+    }
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    if dir.is_some_and(|d| !d.is_dir()) {
+        return Err(CliError::Usage(format!(
+            "cannot write {}: its directory does not exist",
+            path.display().to_string().escape_debug()
+        )));
+    }
+    Ok(())
 }
 
 /// A progress line on a terminal's standard error, nothing otherwise.
@@ -55,13 +97,29 @@ fn extension(path: &Path) -> String {
 }
 
 pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
+    if let Some(file) = &args.audit {
+        return crate::audit::run(&crate::audit::AuditRequest {
+            file,
+            dims: args.dims.as_deref(),
+            channels: args.channels,
+            json: args.json,
+            error_map: args.error_map.as_ref(),
+        });
+    }
     let model: DfgModel = crate::render::choice(&args.model, "model")?;
-    let format = extension(&args.out);
-    if !["csv", "exr", "png"].contains(&format.as_str()) {
+    let out = args
+        .out
+        .as_ref()
+        .expect("clap requires --out without --audit");
+    let format = extension(out);
+    if !["csv", "exr", "png", "ktx2"].contains(&format.as_str()) {
         return Err(CliError::Usage(format!(
-            "unknown output format '{}'; expected a .csv, .exr or .png file",
-            args.out.display()
+            "unknown output format '{}'; expected a .csv, .exr, .png or .ktx2 file",
+            out.display()
         )));
+    }
+    if args.half && format != "ktx2" {
+        return Err(CliError::Usage("--half is for a .ktx2 output".into()));
     }
     let method = match (args.method.as_str(), args.samples) {
         ("quadrature", _) if args.gpu => {
@@ -102,7 +160,9 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
     };
     let n = lut.size as u32;
     let written = match format.as_str() {
-        "csv" => std::fs::write(&args.out, lut.to_csv()).map_err(|e| e.to_string()),
+        "csv" => std::fs::write(out, lut.to_csv()).map_err(|e| e.to_string()),
+        "ktx2" => std::fs::write(out, refshade::lut::file::lut_to_ktx2(&lut, args.half))
+            .map_err(|e| e.to_string()),
         "exr" => {
             use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
             let channels = SpecificChannels::build()
@@ -114,7 +174,7 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
                 });
             Image::from_channels((lut.size, lut.size), channels)
                 .write()
-                .to_file(&args.out)
+                .to_file(out)
                 .map_err(|e| e.to_string())
         }
         _ => {
@@ -123,10 +183,10 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
                 let q = |x: f64| (x.clamp(0.0, 1.0) * 65535.0).round() as u16;
                 image::Rgb([q(s), q(b), 0])
             });
-            image.save(&args.out).map_err(|e| e.to_string())
+            image.save(out).map_err(|e| e.to_string())
         }
     };
-    written.map_err(|e| CliError::Usage(format!("cannot write {}: {e}", args.out.display())))?;
+    written.map_err(|e| CliError::Usage(format!("cannot write {}: {e}", out.display())))?;
     Ok(ExitCode::SUCCESS)
 }
 

@@ -4,6 +4,7 @@
 
 use std::process::ExitCode;
 
+mod audit;
 mod bake;
 mod check;
 mod device;
@@ -52,7 +53,8 @@ enum Command {
     /// adapter exists.
     Check(check::CheckArgs),
     /// Bake the split-sum DFG LUT (docs/SPEC.md's layout) to FILE: .csv, .exr (32-bit float
-    /// channels R = scale, G = bias) or .png (16-bit RGB: R scale, G bias, B 0).
+    /// channels R = scale, G = bias), .png (16-bit RGB: R scale, G bias, B 0) or .ktx2
+    /// (R32G32_SFLOAT, or R16G16_SFLOAT with --half); or audit a third-party LUT (--audit).
     Lut(bake::LutArgs),
     /// Prefilter an HDR environment into GGX roughness levels and project its irradiance onto
     /// nine SH coefficients; write one OpenEXR cube per level (the six faces +X, -X, +Y, -Y,

@@ -15,6 +15,7 @@
 //! above the baker's order, so that refshade's own LUT shows its own error (about 1e-7)
 //! rather than zero.
 
+use crate::choice::choice;
 use crate::ibl::DfgModel;
 
 use super::dfg_quadrature;
@@ -148,49 +149,54 @@ impl Table {
     }
 }
 
-/// Which image axis holds n·v.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum NdotVAxis {
-    /// n·v across the columns, roughness down the rows (docs/SPEC.md's layout).
-    Columns,
-    /// n·v down the rows, roughness across the columns (transposed).
-    Rows,
+choice! {
+    /// Which image axis holds n·v.
+    pub enum NdotVAxis {
+        /// n·v across the columns, roughness down the rows (docs/SPEC.md's layout).
+        Columns = "columns",
+        /// n·v down the rows, roughness across the columns (transposed).
+        Rows = "rows",
+    }
 }
 
-/// Which way a coordinate runs along its axis from texel 0.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Direction {
-    /// From 0 at texel 0 (left or top) to 1.
-    Increasing,
-    /// From 1 at texel 0 to 0 (flipped).
-    Decreasing,
+choice! {
+    /// Which way a coordinate runs along its axis from texel 0.
+    pub enum Direction {
+        /// From 0 at texel 0 (left or top) to 1.
+        Increasing = "increasing",
+        /// From 1 at texel 0 to 0 (flipped).
+        Decreasing = "decreasing",
+    }
 }
 
-/// Where the coordinates of texels sit along an axis of N texels.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Sampling {
-    /// At the centres, (i + ½)/N (docs/SPEC.md's, and what bilinear filtering reads).
-    Centres,
-    /// At the edges, i/(N − 1): texel 0 at 0 and the last at 1.
-    Edges,
+choice! {
+    /// Where the coordinates of texels sit along an axis of N texels.
+    pub enum Sampling {
+        /// At the centres, (i + ½)/N (docs/SPEC.md's, and what bilinear filtering reads).
+        Centres = "centres",
+        /// At the edges, i/(N − 1): texel 0 at 0 and the last at 1.
+        Edges = "edges",
+    }
 }
 
-/// What the roughness axis holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RoughnessParameter {
-    /// Perceptual roughness r (docs/SPEC.md's).
-    Perceptual,
-    /// α = r².
-    Alpha,
+choice! {
+    /// What the roughness axis holds.
+    pub enum RoughnessParameter {
+        /// Perceptual roughness r (docs/SPEC.md's).
+        Perceptual = "perceptual",
+        /// α = r².
+        Alpha = "alpha",
+    }
 }
 
-/// What the two channels hold.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Encoding {
-    /// (scale, bias): E = f0 · scale + bias [Karis 2013].
-    ScaleBias,
-    /// (bias, scale + bias): E = mix(bias, scale + bias, f0), as Filament's LUT stores it.
-    BiasAndSum,
+choice! {
+    /// What the two channels hold.
+    pub enum Encoding {
+        /// (scale, bias): E = f0 · scale + bias [Karis 2013].
+        ScaleBias = "scale-bias",
+        /// (bias, scale + bias): E = mix(bias, scale + bias, f0), as Filament's LUT stores it.
+        BiasAndSum = "bias-and-sum",
+    }
 }
 
 /// A table's layout.
@@ -412,12 +418,11 @@ impl Search<'_> {
     /// channels compared with it.
     fn discrete(&self) -> (Layout, DfgModel) {
         let mut geometries = Vec::new();
-        for n_dot_v_axis in [NdotVAxis::Columns, NdotVAxis::Rows] {
-            for n_dot_v in [Direction::Increasing, Direction::Decreasing] {
-                for roughness in [Direction::Increasing, Direction::Decreasing] {
-                    for sampling in [Sampling::Centres, Sampling::Edges] {
-                        for parameter in [RoughnessParameter::Perceptual, RoughnessParameter::Alpha]
-                        {
+        for &n_dot_v_axis in NdotVAxis::ALL {
+            for &n_dot_v in Direction::ALL {
+                for &roughness in Direction::ALL {
+                    for &sampling in Sampling::ALL {
+                        for &parameter in RoughnessParameter::ALL {
                             for &model in DfgModel::ALL {
                                 let layout = Layout {
                                     n_dot_v_axis,
@@ -437,7 +442,7 @@ impl Search<'_> {
         let c = self.table.channels;
         let readings: Vec<(Encoding, [usize; 2])> = (0..c)
             .flat_map(|a| (0..c).filter(move |&b| b != a).map(move |b| [a, b]))
-            .flat_map(|pair| [(Encoding::ScaleBias, pair), (Encoding::BiasAndSum, pair)])
+            .flat_map(|pair| Encoding::ALL.iter().map(move |&e| (e, pair)))
             .collect();
         let scored: Vec<(f64, Layout, DfgModel)> = parallel_map(&geometries, |&(layout, model)| {
             let reference = self.reference(&layout, model);
@@ -466,7 +471,7 @@ impl Search<'_> {
     /// then golden-section refinement, twice round; an offset within 0.02 texel of zero, or
     /// one that does not halve the error, is zero.
     fn offsets(&self, layout: Layout, model: DfgModel) -> Layout {
-        let candidates: Vec<Layout> = [Sampling::Centres, Sampling::Edges]
+        let candidates: Vec<Layout> = Sampling::ALL
             .iter()
             .map(|&sampling| Layout { sampling, ..layout })
             .collect();

@@ -13,6 +13,8 @@ use crate::ibl::{dfg, DfgModel, MAX_SAMPLES};
 use crate::real::Roughness;
 
 pub mod audit;
+#[cfg(feature = "io")]
+pub mod file;
 mod quadrature;
 pub use quadrature::{dfg_quadrature, dfg_quadrature_nodes, LUT_QUADRATURE_ORDER};
 
