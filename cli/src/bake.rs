@@ -14,23 +14,23 @@ use crate::CliError;
 #[derive(Args)]
 pub struct LutArgs {
     /// The geometry model: schlick-ggx or height-correlated.
-    #[arg(long, default_value = "schlick-ggx")]
+    #[arg(long, default_value = "schlick-ggx", conflicts_with = "audit")]
     model: String,
     /// Texels per side.
-    #[arg(long, default_value_t = 128)]
+    #[arg(long, default_value_t = 128, conflicts_with = "audit")]
     size: usize,
     /// How to bake: quadrature (deterministic, within 1e-7 of the integral) or monte-carlo
     /// (--samples per texel, for comparison).
-    #[arg(long, default_value = "quadrature")]
+    #[arg(long, default_value = "quadrature", conflicts_with = "audit")]
     method: String,
     /// Samples per texel of --method monte-carlo (default 32768).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "audit")]
     samples: Option<u32>,
     /// Bake on a GPU with the library's WGSL `dfg` (Monte Carlo; --samples per texel).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "audit")]
     gpu: bool,
     /// Write a .ktx2 output as R16G16_SFLOAT instead of R32G32_SFLOAT.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "audit")]
     half: bool,
     /// The output file; its extension picks the format: .csv, .exr, .png or .ktx2.
     #[arg(long, required_unless_present = "audit", conflicts_with = "audit")]

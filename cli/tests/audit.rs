@@ -284,6 +284,10 @@ fn bad_audits_exit_2_with_one_line_before_any_work() {
             vec!["--out".into(), s(&dir.join("x.csv")), "--half".into()],
             "--half is for a .ktx2",
         ),
+        (
+            vec!["--audit".into(), s(&tiny), "--size".into(), "64".into()],
+            "cannot be used with",
+        ),
     ];
     for (args, expected) in cases {
         let mut all = vec!["lut".to_string()];

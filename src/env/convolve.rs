@@ -145,11 +145,38 @@ impl<'a> Pyramid<'a> {
     /// The convolution at `n` (unit) for a lobe of `alpha`, averaged over an output region
     /// of `out_solid_angle` around `n`.
     pub(super) fn convolve(&self, n: DVec3, alpha: Alpha<f64>, out_solid_angle: f64) -> Rgb {
+        let (mut sum, mut weight) = ([0.0f64; 3], 0.0f64);
+        self.visit(n, alpha, out_solid_angle, |m, face, k, w| {
+            let t = self.mip(m).faces[face][k];
+            for c in 0..3 {
+                sum[c] += w * t[c] as f64;
+            }
+            weight += w;
+        });
+        sum.map(|s| (s / weight.max(f64::MIN_POSITIVE)) as f32)
+    }
+
+    /// The cells the convolution at `n` reads (what the benchmark counts against the
+    /// arithmetic floor).
+    pub(super) fn cells(&self, n: DVec3, alpha: Alpha<f64>, out_solid_angle: f64) -> usize {
+        let mut cells = 0;
+        self.visit(n, alpha, out_solid_angle, |_, _, _, _| cells += 1);
+        cells
+    }
+
+    /// Calls `read(mip, face, texel, weight)` for every cell the convolution at `n` reads,
+    /// with the cell's kernel weight K ΔΩ.
+    fn visit(
+        &self,
+        n: DVec3,
+        alpha: Alpha<f64>,
+        out_solid_angle: f64,
+        mut read: impl FnMut(usize, usize, usize, f64),
+    ) {
         let a2 = alpha.0 * alpha.0;
         // The lobe's width in l: its half maximum lies at about 1.3 α from its peak.
         let width = 2.0 * alpha.0;
         let top = self.top();
-        let (mut sum, mut weight) = ([0.0f64; 3], 0.0f64);
         // Cells still to visit: (mip, face, x, y). At most three siblings wait per level.
         let mut stack: Vec<(u8, u8, u16, u16)> = Vec::with_capacity(64);
         let top_size = self.base.size >> top;
@@ -207,14 +234,13 @@ impl<'a> Pyramid<'a> {
                 }
                 continue;
             }
-            let w = kernel(mu, spread, solid_angle) * solid_angle;
-            let t = self.mip(m as usize).faces[face as usize][k];
-            for k in 0..3 {
-                sum[k] += w * t[k] as f64;
-            }
-            weight += w;
+            read(
+                m as usize,
+                face as usize,
+                k,
+                kernel(mu, spread, solid_angle) * solid_angle,
+            );
         }
-        sum.map(|s| (s / weight.max(f64::MIN_POSITIVE)) as f32)
     }
 }
 

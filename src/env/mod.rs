@@ -22,8 +22,8 @@ mod resample;
 
 pub use irradiance::{irradiance_cube, project_sh9, sh9_irradiance_at};
 pub use prefilter::{
-    check_prefilter, level_roughness, prefilter, prefilter_owned, prefilter_texels,
-    PrefilterMethod, PREFILTER_DEFAULT_SAMPLES,
+    check_prefilter, level_roughness, prefilter, prefilter_cells, prefilter_owned,
+    prefilter_texels, PrefilterMethod, PREFILTER_DEFAULT_SAMPLES,
 };
 
 /// Linear RGB radiance.

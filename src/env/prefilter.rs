@@ -168,6 +168,29 @@ fn importance_sampled(pyramid: &Pyramid<'_>, n: DVec3, alpha: Alpha<f64>, sample
     sum.map(|s| (s / weight.max(f64::MIN_POSITIVE)) as f32)
 }
 
+/// The cells [`PrefilterMethod::Convolution`] reads for a cube of `size` (a power of two)
+/// and `levels`: the traversal depends on the geometry alone, so this is its work for any
+/// environment (what the benchmark counts against the arithmetic floor). It takes about as
+/// long as the prefilter.
+pub fn prefilter_cells(size: usize, levels: usize) -> Result<u64, EnvError> {
+    check_prefilter(size, levels, PrefilterMethod::Convolution)?;
+    let flat = Cube::from_fn(size, |_| [1.0; 3]);
+    let pyramid = Pyramid::new(&flat);
+    let cells = std::sync::atomic::AtomicU64::new(0);
+    for level in 1..levels {
+        let alpha = level_alpha(level, levels);
+        let size = (size >> level).max(1);
+        Cube::from_fn_texel(size, |face, x, y| {
+            let n: usize = super::convolve::output_points(size, face, x, y, alpha)
+                .map(|(n, w)| pyramid.cells(n, alpha, w))
+                .sum();
+            cells.fetch_add(n as u64, Ordering::Relaxed);
+            [0.0; 3]
+        });
+    }
+    Ok(cells.into_inner())
+}
+
 /// Texels the prefilter computes for an environment of `size` and `levels`.
 pub fn prefilter_texels(size: usize, levels: usize) -> usize {
     (1..levels).map(|l| 6 * ((size >> l).max(1)).pow(2)).sum()
