@@ -66,7 +66,8 @@ fn dfg(n_dot_v: f32, roughness: f32, model: u32, samples: u32) -> vec2<f32> {
     let v = vec3<f32>(sqrt((1.0 - nv) * (1.0 + nv)), 0.0, nv);
     // 1 / G1(v) of the sampling density.
     let inv_g1_v = 1.0 + lambda_ggx(nv, alpha);
-    let n = max(samples, 1u);
+    // samples clamped to [1, 2^24] (MAX_SAMPLES), as on the CPU.
+    let n = clamp(samples, 1u, 16777216u);
     // A midpoint rule rather than a left-endpoint one: no bias of 0.5 / n.
     let half_cell = 0.5 / f32(n);
     var scale = 0.0;

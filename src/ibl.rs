@@ -119,7 +119,7 @@ catalogue! {
     /// f/F cos θ_l / pdf is G2 / G1(v), bounded by 1 for the height-correlated model, which keeps
     /// grazing n·v as accurate as normal incidence. The estimate is deterministic and converges
     /// to the integral. n·v is clamped to `[MIN_SHADE_N_DOT_V, 1]`, r to `[0, 1]`, and
-    /// `samples` 0 is taken as 1.
+    /// `samples` to `[1, MAX_SAMPLES]` (its cost is linear in it).
     #[entry(formula = "(scale, bias) = ∫ ((1 − F_c), F_c) f/F cos θ_l dω, F_c = (1 − v·h)⁵, by GGX visible-normal importance sampling",
             source = "Karis 2013", tolerance = Tolerance::new(64.0, 2e-5))]
     #[inline]
@@ -136,7 +136,7 @@ catalogue! {
         let v = T::Vec3::new(((T::ONE - nv) * (T::ONE + nv)).sqrt(), T::ZERO, nv);
         // 1 / G1(v) of the sampling density, G1 = 1 / (1 + Λ(v)).
         let inv_g1_v = T::ONE + lambda_ggx(nv, alpha);
-        let n = samples.max(1);
+        let n = samples.clamp(1, MAX_SAMPLES);
         // The Hammersley set shifted by half a cell: a midpoint rule rather than a left-endpoint
         // one, which removes a bias of about 0.5 / n.
         let half_cell = T::lit(0.5) / T::from_u32(n);

@@ -195,6 +195,9 @@ pub struct PrefilterArgs {
     /// The environment: an equirectangular .hdr or .exr file, builtin, or uniform:R,G,B.
     #[arg(long, default_value = "builtin")]
     env: String,
+    /// The most pixels an --env file may have (its file at most 16 bytes a pixel).
+    #[arg(long, default_value_t = refshade::env::DEFAULT_MAX_PIXELS)]
+    max_pixels: u64,
     /// Texels per side of level 0's faces; each level halves it.
     #[arg(long, default_value_t = 256)]
     size: usize,
@@ -220,10 +223,12 @@ pub struct PrefilterArgs {
     json: bool,
 }
 
-pub fn source(spec: &str) -> Result<refshade::env::Source, CliError> {
+/// The environment of `--env SPEC`, a file decoded within `max_pixels`.
+pub fn source(spec: &str, max_pixels: u64) -> Result<refshade::env::Source, CliError> {
     match refshade::env::Source::parse(spec) {
         Some(parsed) => Ok(parsed?),
-        None => Ok(refshade::env::load(Path::new(spec)).map(refshade::env::Source::Image)?),
+        None => Ok(refshade::env::load_with(Path::new(spec), max_pixels)
+            .map(refshade::env::Source::Image)?),
     }
 }
 
@@ -271,7 +276,7 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
         .gpu
         .then(|| crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string())))
         .transpose()?;
-    let env = source(&args.env)?;
+    let env = source(&args.env, args.max_pixels)?;
     let source_mean = match &env {
         refshade::env::Source::Image(image) => Some(image.stats().2),
         refshade::env::Source::Uniform(c) => Some(c.map(f64::from)),

@@ -31,6 +31,9 @@ pub struct RenderArgs {
     /// (default: the scene's own, builtin or uniform:0.5,0.5,0.5 for furnace).
     #[arg(long)]
     env: Option<String>,
+    /// The most pixels an --env file may have (its file at most 16 bytes a pixel).
+    #[arg(long, default_value_t = refshade::env::DEFAULT_MAX_PIXELS)]
+    max_pixels: u64,
     /// Image width and height in pixels.
     #[arg(long, default_value_t = 512)]
     size: usize,
@@ -123,7 +126,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
     }
     scene.green = choice(&args.green, "green convention")?;
     if let Some(spec) = &args.env {
-        scene.env = crate::bake::source(spec)?;
+        scene.env = crate::bake::source(spec, args.max_pixels)?;
     }
     let backends = device::backends(args.backend.as_deref())?;
     let want_cpu = !args.gpu || args.compare.is_some();

@@ -3,6 +3,7 @@
 
 use approx::assert_abs_diff_eq;
 use std::f64::consts::PI;
+use std::path::Path;
 use std::process::{Command, Output};
 
 fn refshade(args: &[&str]) -> Output {
@@ -653,4 +654,83 @@ fn render_without_the_asked_for_adapter_exits_3() {
         assert!(stderr.contains("no GPU adapter"), "{stderr}");
         assert_eq!(stderr.lines().count(), 1, "{stderr}");
     }
+}
+
+#[test]
+fn env_files_that_are_not_regular_or_over_budget_exit_2_at_once() {
+    // A FIFO would block a reader forever and /dev/zero never ends: neither is opened.
+    let dir = std::env::temp_dir().join(format!("refshade-env-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("f.hdr");
+    let made = Command::new("mkfifo").arg(&fifo).status();
+    let zero = dir.join("zero.hdr");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    let folder = dir.join("folder.hdr");
+    std::fs::create_dir_all(&folder).unwrap();
+    let (loop_a, loop_b) = (dir.join("a.hdr"), dir.join("b.hdr"));
+    std::os::unix::fs::symlink(&loop_b, &loop_a).unwrap();
+    std::os::unix::fs::symlink(&loop_a, &loop_b).unwrap();
+    // A valid 16 x 8 image: 128 pixels.
+    let small = dir.join("small.hdr");
+    image::Rgb32FImage::from_pixel(16, 8, image::Rgb([0.5, 0.5, 0.5]))
+        .save(&small)
+        .unwrap();
+    let mut cases = vec![
+        (zero.clone(), "not a regular file"),
+        (folder.clone(), "not a regular file"),
+        (loop_a.clone(), "symbolic links"),
+        (
+            Path::new("/dev/zero").to_path_buf(),
+            "expected a .hdr or .exr",
+        ),
+    ];
+    if made.is_ok_and(|s| s.success()) {
+        cases.push((fifo.clone(), "not a regular file"));
+    }
+    for (env, expected) in cases {
+        let start = std::time::Instant::now();
+        let out = refshade(&["prefilter", "--env", env.to_str().unwrap(), "--size", "8"]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{env:?}: {stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.lines().count() == 1,
+            "{env:?}: {stderr}"
+        );
+        assert!(
+            start.elapsed().as_secs_f64() < 1.0,
+            "{env:?} took {:?}",
+            start.elapsed()
+        );
+    }
+    let small = small.to_str().unwrap();
+    let over = refshade(&[
+        "prefilter",
+        "--env",
+        small,
+        "--size",
+        "8",
+        "--max-pixels",
+        "100",
+    ]);
+    let stderr = String::from_utf8_lossy(&over.stderr);
+    assert_eq!(over.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("16x8 = 128 pixels, over the budget of 100 (raise it with --max-pixels)"),
+        "{stderr}"
+    );
+    let within = refshade(&[
+        "prefilter",
+        "--env",
+        small,
+        "--size",
+        "8",
+        "--max-pixels",
+        "128",
+    ]);
+    assert!(
+        within.status.success(),
+        "{}",
+        String::from_utf8_lossy(&within.stderr)
+    );
+    std::fs::remove_dir_all(dir).ok();
 }

@@ -17,10 +17,14 @@ use glam::{DVec2, DVec3};
 
 pub(crate) mod convolve;
 mod irradiance;
+#[cfg(feature = "io")]
+mod load;
 pub(crate) mod prefilter;
 mod resample;
 
 pub use irradiance::{irradiance_cube, project_sh9, sh9_irradiance_at};
+#[cfg(feature = "io")]
+pub use load::{decode, load, load_with, EnvFormat, DEFAULT_MAX_PIXELS};
 pub use prefilter::{
     check_prefilter, level_roughness, prefilter, prefilter_cells, prefilter_owned,
     prefilter_texels, PrefilterMethod, PREFILTER_DEFAULT_SAMPLES,
@@ -55,6 +59,14 @@ pub enum EnvError {
     Samples(u32),
     /// A cube to prefilter whose size is not a power of two (its mips must nest).
     Size(usize),
+    /// A file over a budget: more pixels than the budget, or more bytes than the budget's
+    /// largest file.
+    TooLarge {
+        /// The file.
+        path: String,
+        /// What is over which budget.
+        reason: String,
+    },
 }
 
 impl fmt::Display for EnvError {
@@ -83,6 +95,7 @@ impl fmt::Display for EnvError {
                 f,
                 "a cube to prefilter needs a power-of-two size, got {size}"
             ),
+            EnvError::TooLarge { path, reason } => write!(f, "environment {path} {reason}"),
         }
     }
 }
@@ -532,43 +545,4 @@ impl Source {
             _ => Err(EnvError::Spec(spec.to_string())),
         })
     }
-}
-
-/// Loads an equirectangular Radiance `.hdr` or OpenEXR file.
-#[cfg(feature = "io")]
-pub fn load(path: &std::path::Path) -> Result<Equirect, EnvError> {
-    let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| EnvError::Read {
-        path: name.clone(),
-        reason: e.to_string(),
-    })?;
-    let format = image::ImageFormat::from_path(path)
-        .ok()
-        .filter(|f| matches!(f, image::ImageFormat::Hdr | image::ImageFormat::OpenExr))
-        .ok_or_else(|| EnvError::Decode {
-            path: name.clone(),
-            reason: "expected a .hdr or .exr file".into(),
-        })?;
-    let decoded = image::load_from_memory_with_format(&bytes, format)
-        .map_err(|e| EnvError::Decode {
-            path: name.clone(),
-            reason: e.to_string(),
-        })?
-        .into_rgb32f();
-    let (width, height) = (decoded.width() as usize, decoded.height() as usize);
-    if width == 0 || height == 0 {
-        return Err(EnvError::Decode {
-            path: name,
-            reason: "the image is empty".into(),
-        });
-    }
-    let pixels = decoded
-        .pixels()
-        .map(|p| p.0.map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 }))
-        .collect();
-    Ok(Equirect {
-        width,
-        height,
-        pixels,
-    })
 }
