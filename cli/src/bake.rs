@@ -54,16 +54,35 @@ pub struct LutArgs {
     error_map: Option<PathBuf>,
 }
 
+/// Checks an output folder before the work: an existing folder, or a new one whose parent
+/// exists (only the folder itself is made, never a chain of them).
+fn check_output_dir(dir: &Path) -> Result<(), CliError> {
+    let shown = dir.display().to_string();
+    if dir.exists() && !dir.is_dir() {
+        return Err(CliError::Usage(format!("--out {shown} is not a folder")));
+    }
+    let parent = dir.parent().filter(|d| !d.as_os_str().is_empty());
+    if !dir.exists() && parent.is_some_and(|p| !p.is_dir()) {
+        return Err(CliError::Usage(format!(
+            "cannot create {shown}: its parent folder does not exist"
+        )));
+    }
+    Ok(())
+}
+
 /// Checks an output path before the work: its extension one of `extensions` and its
 /// directory there.
 pub fn check_output(path: &Path, extensions: &[&str]) -> Result<(), CliError> {
     let ext = extension(path);
     if !extensions.contains(&ext.as_str()) {
         let list: Vec<String> = extensions.iter().map(|e| format!(".{e}")).collect();
+        let words = match list.split_last() {
+            Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+            _ => list.join(""),
+        };
         return Err(CliError::Usage(format!(
-            "{}: expected a {} file",
-            path.display().to_string().escape_debug(),
-            list.join(", ")
+            "{}: expected a {words} file",
+            path.display().to_string().escape_debug()
         )));
     }
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
@@ -111,13 +130,8 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
         .out
         .as_ref()
         .expect("clap requires --out without --audit");
+    check_output(out, &["csv", "exr", "png", "ktx2"])?;
     let format = extension(out);
-    if !["csv", "exr", "png", "ktx2"].contains(&format.as_str()) {
-        return Err(CliError::Usage(format!(
-            "unknown output format '{}'; expected a .csv, .exr, .png or .ktx2 file",
-            out.display()
-        )));
-    }
     if args.half && format != "ktx2" {
         return Err(CliError::Usage("--half is for a .ktx2 output".into()));
     }
@@ -276,6 +290,9 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
         .gpu
         .then(|| crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string())))
         .transpose()?;
+    if let Some(dir) = &args.out {
+        check_output_dir(dir)?;
+    }
     let env = source(&args.env, args.max_pixels)?;
     let source_mean = match &env {
         refshade::env::Source::Image(image) => Some(image.stats().2),
@@ -299,8 +316,11 @@ pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
     let up =
         refshade::env::sh9_irradiance_at(&sh, glam::DVec3::Y).map(|e| e / std::f64::consts::PI);
     if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Usage(format!("cannot create {}: {e}", dir.display())))?;
+        // Only the folder itself is made (its parent was checked before the work).
+        if !dir.is_dir() {
+            std::fs::create_dir(dir)
+                .map_err(|e| CliError::Usage(format!("cannot create {}: {e}", dir.display())))?;
+        }
         for (l, level) in levels.iter().enumerate() {
             write_cube(level, &dir.join(format!("level_{l}.exr")))?;
         }

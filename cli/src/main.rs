@@ -109,13 +109,17 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
         Err(e) => {
+            // The first paragraph of clap's message in one line: the error and what it lists
+            // (every missing option), not its usage and tips.
             let rendered = e.to_string();
-            let line = rendered
+            let paragraph: Vec<&str> = rendered
                 .lines()
-                .next()
-                .unwrap_or("invalid arguments")
-                .trim_start_matches("error: ");
-            eprintln!("refshade: {line} (see `refshade --help`)");
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            let line = paragraph.join(" ");
+            let line = line.trim_start_matches("error: ");
+            eprintln!("refshade: {} (see `refshade --help`)", one_line(line));
             return ExitCode::from(2);
         }
     };
@@ -142,9 +146,25 @@ fn main() -> ExitCode {
     };
     // The one place where a failure becomes its line and exit status.
     result.unwrap_or_else(|e| {
-        eprintln!("refshade: {e}");
+        eprintln!("refshade: {}", one_line(&e.to_string()));
         e.exit_code()
     })
+}
+
+/// A message as one line that is safe on a terminal: every control character (a newline in
+/// a name, an escape sequence in a file's header) written as its Rust escape.
+fn one_line(message: &str) -> String {
+    message
+        .chars()
+        .flat_map(|c| {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            escaped
+        })
+        .collect()
 }
 
 /// The words after `eval`: NAME, positional arguments, `--f64` and the entry's options, in

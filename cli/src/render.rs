@@ -81,16 +81,8 @@ pub fn choice<C: Choice>(word: &str, what: &str) -> Result<C, CliError> {
     })
 }
 
+/// Writes `image` to `path` (checked by [`crate::bake::check_output`] before the render).
 fn write_png(image: &Image, path: &Path) -> Result<(), CliError> {
-    if !path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
-    {
-        return Err(CliError::Usage(format!(
-            "{}: the output must be a .png",
-            path.display()
-        )));
-    }
     image::save_buffer(
         path,
         &image.to_rgb8(),
@@ -115,6 +107,15 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
             render::MAX_SIZE,
             args.size
         )));
+    }
+    // The output paths are checked before the work.
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
+    crate::bake::check_output(&out, &["png"])?;
+    if let Some(diff) = &args.compare {
+        crate::bake::check_output(diff, &["png"])?;
     }
     if let Some(t) = &args.tonemap {
         scene.options.tonemap = choice(t, "tone mapper")?;
@@ -167,10 +168,6 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
         .or(cpu.as_ref())
         .map(|(image, _)| image)
         .expect("one of the renders ran");
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("{}.png", scene.name)));
     write_png(shown, &out)?;
     let mut comparison = None;
     if let (Some(diff_path), Some((c, _)), Some((g, _))) = (&args.compare, &cpu, &gpu_result) {

@@ -305,7 +305,10 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
             &["lut", "--model", "ggx", "--out", "x.csv"],
             "unknown model 'ggx'",
         ),
-        (&["lut", "--out", "x.txt"], "unknown output format"),
+        (
+            &["lut", "--out", "x.txt"],
+            "x.txt: expected a .csv, .exr, .png or .ktx2 file",
+        ),
         (
             &["lut", "--size", "0", "--out", "x.csv"],
             "LUT size must be in [1, 4096]",
@@ -504,7 +507,7 @@ fn render_rejects_bad_options_with_one_line() {
         (vec!["--env", "uniform:1,-2,3"], "uniform:R,G,B"),
         (
             vec!["--size", "4", "--out", jpg.to_str().unwrap()],
-            "must be a .png",
+            "expected a .png file",
         ),
     ];
     for (args, expected) in cases {
@@ -732,5 +735,64 @@ fn env_files_that_are_not_regular_or_over_budget_exit_2_at_once() {
         "{}",
         String::from_utf8_lossy(&within.stderr)
     );
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn errors_are_one_line_with_every_missing_option_and_no_control_characters() {
+    let dir = std::env::temp_dir().join(format!("refshade-messages-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let missing = dir.join("missing").join("dfg.csv");
+    let deep = dir.join("new").join("deeper");
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        // clap's list of missing options, not only its first line.
+        (
+            vec!["lut".into(), "--size".into(), "2".into()],
+            "were not provided: --out <OUT>",
+        ),
+        // A newline and an escape sequence in user text come back escaped.
+        (
+            vec!["eval".into(), "d_ggx\n".into(), "0.5".into()],
+            "unknown function",
+        ),
+        (
+            vec!["eval".into(), "d_\u{1b}[2Jggx".into(), "0.5".into()],
+            "'d_\\u{1b}[2Jggx'",
+        ),
+        // Output paths are checked before the work.
+        (
+            vec!["lut".into(), "--out".into(), missing.display().to_string()],
+            "its directory does not exist",
+        ),
+        (
+            vec!["render".into(), "--out".into(), "r.jpg".into()],
+            "r.jpg: expected a .png file",
+        ),
+        (
+            vec![
+                "prefilter".into(),
+                "--out".into(),
+                deep.display().to_string(),
+            ],
+            "its parent folder does not exist",
+        ),
+    ];
+    for (args, expected) in cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let start = std::time::Instant::now();
+        let out = refshade(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.lines().count() == 1,
+            "{args:?}: {stderr}"
+        );
+        assert!(
+            !stderr.trim_end().chars().any(char::is_control),
+            "{args:?}: {stderr:?}"
+        );
+        assert!(start.elapsed().as_secs_f64() < 1.0, "{args:?}");
+    }
+    assert!(!deep.exists() && !dir.join("new").exists());
     std::fs::remove_dir_all(dir).ok();
 }
