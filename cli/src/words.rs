@@ -79,6 +79,30 @@ pub fn parse<T: Real>(
             }
         }
     }
+    // An index names one of `count` points: at or past the count it is no point of the set.
+    let uint_of = |domain: Domain| {
+        entry
+            .args
+            .iter()
+            .filter(|a| a.shape == Shape::Uint)
+            .position(|a| a.domain == domain)
+            .map(|k| inputs.uints[k])
+    };
+    if let (Some(i), Some(n)) = (uint_of(Domain::SampleIndex), uint_of(Domain::SampleCount)) {
+        if i >= n.max(1) {
+            let arg = entry
+                .args
+                .iter()
+                .find(|a| a.domain == Domain::SampleIndex)
+                .map_or("i", |a| a.name);
+            return Err(WordsError::BadValue {
+                function: entry.name,
+                arg,
+                got: i.to_string(),
+                expected: format!("an index below the count, {}", n.max(1)),
+            });
+        }
+    }
     Ok(inputs)
 }
 
@@ -121,16 +145,37 @@ fn parse_reals<T: Real>(
     } else {
         None
     };
-    values.ok_or_else(|| WordsError::BadValue {
+    let bad = |expected: String| WordsError::BadValue {
         function,
         arg: arg.name,
         got: word.to_string(),
-        expected: match dims {
+        expected,
+    };
+    let values = values.ok_or_else(|| {
+        bad(match dims {
             1 => "a number".to_string(),
             2 => "2 numbers as x,y".to_string(),
             _ => "3 numbers as x,y,z".to_string(),
-        },
-    })
+        })
+    })?;
+    // A finite number past the precision's range would read as infinity without a word.
+    for (part, value) in parts.iter().zip(&values) {
+        let spelled = part
+            .trim()
+            .trim_start_matches(['+', '-'])
+            .to_ascii_lowercase();
+        if !value.is_finite() && !value.is_nan() && spelled != "inf" && spelled != "infinity" {
+            return Err(bad(format!(
+                "a number within {} (write inf for infinity)",
+                if core::mem::size_of::<T>() == 4 {
+                    "f32's range, ±3.4028235e38"
+                } else {
+                    "f64's range, ±1.7976931348623157e308"
+                }
+            )));
+        }
+    }
+    Ok(values)
 }
 
 /// Why `refshade eval`'s words do not make a call. Each message is one line that says what

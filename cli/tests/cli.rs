@@ -796,3 +796,36 @@ fn errors_are_one_line_with_every_missing_option_and_no_control_characters() {
     assert!(!deep.exists() && !dir.join("new").exists());
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn eval_refuses_numbers_past_the_precision_and_indices_past_the_count() {
+    for (args, expected) in [
+        (vec!["eval", "d_ggx", "1e400", "0.5"], "within f32's range"),
+        (vec!["eval", "d_ggx", "1e39", "0.5"], "within f32's range"),
+        (
+            vec!["eval", "d_ggx", "1e400", "0.5", "--f64"],
+            "within f64's range",
+        ),
+        (
+            vec!["eval", "hammersley", "5", "4"],
+            "an index below the count, 4",
+        ),
+        (
+            vec!["eval", "hammersley", "4", "4"],
+            "an index below the count, 4",
+        ),
+    ] {
+        let out = refshade(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    }
+    // Spelled infinities and in-range values still read.
+    for args in [
+        vec!["eval", "d_ggx", "inf", "0.5"],
+        vec!["eval", "d_ggx", "1e39", "0.5", "--f64"],
+        vec!["eval", "hammersley", "3", "4"],
+    ] {
+        assert!(refshade(&args).status.success(), "{args:?}");
+    }
+}
