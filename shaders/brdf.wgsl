@@ -146,11 +146,11 @@ fn refshade_burley_scatter(f90: f32, x: f32) -> f32 {
 
 // Disney diffuse: albedo/pi S(n.l) S(n.v), S(x) = 1 + (f90 - 1)(1 - x)^5,
 // albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²  [Burley 2012]
-// f90 = 0.5 + 2 r (l.h)^2
+// f90 = 0.5 + 2 r (l.h)^2; albedo, the cosines and r clamped to [0, 1].
 fn diffuse_burley(albedo: vec3<f32>, n_dot_v: f32, n_dot_l: f32, l_dot_h: f32, roughness: f32) -> vec3<f32> {
     let lh = saturate(l_dot_h);
     let f90 = 0.5 + 2.0 * saturate(roughness) * lh * lh;
-    return albedo * (refshade_burley_scatter(f90, n_dot_l) * refshade_burley_scatter(f90, n_dot_v) * REFSHADE_FRAC_1_PI);
+    return saturate(albedo) * (refshade_burley_scatter(f90, n_dot_l) * refshade_burley_scatter(f90, n_dot_v) * REFSHADE_FRAC_1_PI);
 }
 
 // D G / (4 n.v n.l) with the shade-level clamps; G / (4 n.v n.l) as

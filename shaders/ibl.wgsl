@@ -160,8 +160,25 @@ fn dfg_lut_uv(n_dot_v: f32, roughness: f32) -> vec2<f32> {
 // Irradiance from nine SH coefficients of radiance [Ramamoorthi and Hanrahan 2001]:
 // E(n) = sum A_l L_lm Y_lm(n), A = (pi, 2 pi / 3, pi / 4); order L00, L1-1, L10, L11,
 // L2-2, L2-1, L20, L21, L22.
-fn refshade_sh_coefficient(c: vec3<f32>) -> vec3<f32> {
-    return clamp(c, vec3<f32>(-REFSHADE_RADIANCE_CAP), vec3<f32>(REFSHADE_RADIANCE_CAP));
+fn refshade_sh_coefficient(c: vec3<f32>, scale: vec3<f32>) -> vec3<f32> {
+    return clamp(c, vec3<f32>(-3.4028234e38), vec3<f32>(3.4028234e38)) * scale;
+}
+
+// Per channel, the scale that brings the largest coefficient (infinities as the largest
+// f32) to the cap: the nine are scaled together, so the constant band keeps its weight.
+fn refshade_sh_scale(c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, c4: vec3<f32>, c5: vec3<f32>, c6: vec3<f32>, c7: vec3<f32>, c8: vec3<f32>) -> vec3<f32> {
+    var m = vec3<f32>(0.0);
+    m = max(m, abs(refshade_sh_coefficient(c0, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c1, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c2, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c3, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c4, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c5, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c6, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c7, vec3<f32>(1.0))));
+    m = max(m, abs(refshade_sh_coefficient(c8, vec3<f32>(1.0))));
+    let cap = vec3<f32>(REFSHADE_RADIANCE_CAP);
+    return select(vec3<f32>(1.0), cap / m, m > cap);
 }
 
 // Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4), real SH to l = 2  [Ramamoorthi and Hanrahan 2001]
@@ -174,15 +191,16 @@ fn sh9_irradiance(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3:
     let y22 = 0.5462742152960396;   // sqrt(15 / (16 pi))
     let a1 = 2.0 * REFSHADE_PI / 3.0;
     let a2 = REFSHADE_PI / 4.0;
-    var e = refshade_sh_coefficient(c0) * (REFSHADE_PI * y0);
-    e += refshade_sh_coefficient(c1) * (a1 * (y1 * d.y));
-    e += refshade_sh_coefficient(c2) * (a1 * (y1 * d.z));
-    e += refshade_sh_coefficient(c3) * (a1 * (y1 * d.x));
-    e += refshade_sh_coefficient(c4) * (a2 * (y2 * d.x * d.y));
-    e += refshade_sh_coefficient(c5) * (a2 * (y2 * d.y * d.z));
-    e += refshade_sh_coefficient(c6) * (a2 * (y20 * (3.0 * d.z * d.z - 1.0)));
-    e += refshade_sh_coefficient(c7) * (a2 * (y2 * d.x * d.z));
-    e += refshade_sh_coefficient(c8) * (a2 * (y22 * (d.x * d.x - d.y * d.y)));
+    let s = refshade_sh_scale(c0, c1, c2, c3, c4, c5, c6, c7, c8);
+    var e = refshade_sh_coefficient(c0, s) * (REFSHADE_PI * y0);
+    e += refshade_sh_coefficient(c1, s) * (a1 * (y1 * d.y));
+    e += refshade_sh_coefficient(c2, s) * (a1 * (y1 * d.z));
+    e += refshade_sh_coefficient(c3, s) * (a1 * (y1 * d.x));
+    e += refshade_sh_coefficient(c4, s) * (a2 * (y2 * d.x * d.y));
+    e += refshade_sh_coefficient(c5, s) * (a2 * (y2 * d.y * d.z));
+    e += refshade_sh_coefficient(c6, s) * (a2 * (y20 * (3.0 * d.z * d.z - 1.0)));
+    e += refshade_sh_coefficient(c7, s) * (a2 * (y2 * d.x * d.z));
+    e += refshade_sh_coefficient(c8, s) * (a2 * (y22 * (d.x * d.x - d.y * d.y)));
     return e;
 }
 

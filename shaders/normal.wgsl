@@ -11,6 +11,19 @@ fn refshade_normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     return select(fallback, v / sqrt(len2), len2 > 0.0 && len2 < 3.0e38);
 }
 
+// v at unit length: v itself where it is unit within 1e-6 or zero or not finite, else
+// scaled by its largest component first so that no square overflows, then normalised.
+fn refshade_unit_or_self(v: vec3<f32>) -> vec3<f32> {
+    if abs(dot(v, v) - 1.0) <= 1e-6 {
+        return v;
+    }
+    let largest = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    if !(largest > 0.0 && largest < 3.4028234e38) {
+        return v;
+    }
+    return refshade_normalize_or(v / largest, v);
+}
+
 // Normal perturbation with the cotangent frame from screen-space derivatives
 // normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)  [Schüler 2013]
 // [Schuler 2013]: T = (dp_dy x n) duv_dx.x + (n x dp_dx) duv_dy.x, B likewise with .y, both
@@ -18,7 +31,7 @@ fn refshade_normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
 fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, texel: vec3<f32>, green: u32) -> vec3<f32> {
     let det = duv_dx.x * duv_dy.y - duv_dx.y * duv_dy.x;
     if !(abs(det) > 0.0) {
-        return n;
+        return refshade_unit_or_self(n);
     }
     let dp_dy_perp = cross(dp_dy, n);
     let dp_dx_perp = cross(n, dp_dx);
@@ -26,11 +39,11 @@ fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2
     let b = dp_dy_perp * duv_dx.y + dp_dx_perp * duv_dy.y;
     let scale2 = max(dot(t, t), dot(b, b));
     if !(scale2 > 0.0 && scale2 < 3.0e38) {
-        return n;
+        return refshade_unit_or_self(n);
     }
     let inv = 1.0 / sqrt(scale2);
     let m = refshade_unpack_normal(texel, green);
-    return refshade_normalize_or(t * (inv * m.x) + b * (inv * m.y) + n * m.z, n);
+    return refshade_normalize_or(t * (inv * m.x) + b * (inv * m.y) + n * m.z, refshade_unit_or_self(n));
 }
 
 // Normal perturbation with a vertex tangent and handedness w (glTF TANGENT.w): the tangent
@@ -40,12 +53,12 @@ fn perturb_normal_tangent(n: vec3<f32>, tangent: vec3<f32>, w: f32, texel: vec3<
     let t0 = tangent - n * dot(n, tangent);
     let len2 = dot(t0, t0);
     if !(len2 > 0.0 && len2 < 3.0e38) {
-        return n;
+        return refshade_unit_or_self(n);
     }
     let t = t0 / sqrt(len2);
     let b = cross(n, t) * select(1.0, -1.0, w < 0.0);
     let m = refshade_unpack_normal(texel, green);
-    return refshade_normalize_or(t * m.x + b * m.y + n * m.z, n);
+    return refshade_normalize_or(t * m.x + b * m.y + n * m.z, refshade_unit_or_self(n));
 }
 
 // The fragment-stage wrapper: perturb_normal fed by dpdx / dpdy of the fragment's world

@@ -240,7 +240,8 @@ catalogue! {
     /// Disney diffuse, albedo/π · S(n·l) S(n·v) with S(x) = 1 + (f90 − 1)(1 − x)⁵ and
     /// f90 = 0.5 + 2 r (l·h)².
     ///
-    /// The cosines and r are clamped to `[0, 1]`; albedo is not clamped.
+    /// The cosines, r and albedo are clamped to `[0, 1]` (the scatter factors reach about
+    /// 2, so an unclamped albedo near the largest float would overflow).
     #[entry(formula = "albedo/π · S(n·l) S(n·v), S(x) = 1 + (f90 − 1)(1 − x)⁵, f90 = 0.5 + 2 r (l·h)²",
             source = "Burley 2012", tolerance = Tolerance::ulp(12.0))]
     #[inline]
@@ -254,7 +255,7 @@ catalogue! {
         let lh = l_dot_h.saturate();
         let f90 = T::lit(0.5) + T::lit(2.0) * roughness.0.saturate() * lh * lh;
         let scatter = |x: T| T::ONE + (f90 - T::ONE) * pow5(T::ONE - x.saturate());
-        albedo * (scatter(n_dot_l) * scatter(n_dot_v) * T::FRAC_1_PI)
+        albedo.saturate() * (scatter(n_dot_l) * scatter(n_dot_v) * T::FRAC_1_PI)
     }
 
     /// D · G / (4 n·v n·l) of the Cook-Torrance specular lobe [Karis 2013], with the shade-level clamps:

@@ -259,7 +259,10 @@ catalogue! {
     ///: E(n) = Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4).
     ///
     /// n should have unit length; it is not normalised, but its components are clamped to
-    /// `[-1, 1]`, and the coefficients to `[-RADIANCE_CAP, RADIANCE_CAP]`.
+    /// `[-1, 1]`. Where a channel's largest coefficient is past `RADIANCE_CAP`, that channel's
+    /// nine are scaled down together so that the largest is the cap (infinities read as the
+    /// largest `f32`): the constant band keeps its weight against the rounding noise of the
+    /// others, which clamping each on its own would raise to the cap too.
     #[entry(formula = "Σ Â_l L_lm Y_lm(n), Â = (π, 2π/3, π/4), real SH to l = 2",
             source = "Ramamoorthi and Hanrahan 2001", tolerance = Tolerance::new(12.0, 2e-6))]
     #[allow(clippy::too_many_arguments)]
@@ -283,7 +286,21 @@ catalogue! {
             T::lit(2.0 * core::f64::consts::PI / 3.0),
             T::lit(core::f64::consts::PI / 4.0),
         ];
-        let coefficients = [c0, c1, c2, c3, c4, c5, c6, c7, c8];
+        let big = T::lit(f32::MAX as f64);
+        let coefficients =
+            [c0, c1, c2, c3, c4, c5, c6, c7, c8].map(|c| c.map(|x| x.clamp_to(-big, big)));
+        // Per channel, the scale that brings the largest coefficient to the cap.
+        let mut scale = [T::ONE; 3];
+        for (ch, s) in scale.iter_mut().enumerate() {
+            let largest = coefficients.iter().fold(T::ZERO, |m, c| {
+                let x = [c.x(), c.y(), c.z()][ch];
+                m.max(x.max(-x))
+            });
+            if largest > cap {
+                *s = cap / largest;
+            }
+        }
+        let scale = T::Vec3::new(scale[0], scale[1], scale[2]);
         let mut e = T::Vec3::splat(T::ZERO);
         for (k, c) in coefficients.iter().enumerate() {
             let a = band[if k == 0 {
@@ -293,7 +310,7 @@ catalogue! {
             } else {
                 2
             }];
-            e = e + c.map(|x| x.clamp_to(-cap, cap)) * (a * basis[k]);
+            e = e + (*c * scale) * (a * basis[k]);
         }
         e
     }

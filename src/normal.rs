@@ -39,6 +39,27 @@ fn unpack<T: Real>(texel: T::Vec3, green: GreenConvention) -> T::Vec3 {
     )
 }
 
+/// `v` at unit length: `v` itself where it is unit within 1e-6 (so that a unit normal comes
+/// back bit for bit) or is zero or not finite, else scaled by its largest component first so
+/// that no square overflows or underflows, then normalised.
+#[inline]
+fn unit_or_self<T: Real>(v: T::Vec3) -> T::Vec3 {
+    let off = v.dot(v) - T::ONE;
+    if off.max(-off) <= T::lit(1e-6) {
+        return v;
+    }
+    let largest = v
+        .x()
+        .max(-v.x())
+        .max(v.y().max(-v.y()))
+        .max(v.z().max(-v.z()));
+    if positive_finite(largest) {
+        (v / largest).normalize_or(v)
+    } else {
+        v
+    }
+}
+
 catalogue! {
     module: Normal;
 
@@ -48,8 +69,9 @@ catalogue! {
     ///
     /// The derivatives are arguments so that compute shaders and the CPU can call it; a fragment
     /// shader feeds it `dpdx`/`dpdy` through `fragment_perturb_normal` in the WGSL. A degenerate
-    /// UV mapping (zero determinant of the UV derivatives, or a zero frame) returns `n`, as does a
-    /// texel whose normal has no length. The result has unit length.
+    /// UV mapping (zero determinant of the UV derivatives, or a zero frame) returns `n` made
+    /// unit (a frame that overflows, from an `n` far from unit length, too), as does a texel
+    /// whose normal has no length. The result has unit length for every finite non-zero `n`.
     #[entry(formula = "normalize(T m.x + B m.y + n m.z), m = 2 texel − 1; T, B the cotangent frame of (dp, duv) scaled by 1/√max(|T|², |B|²)",
             source = "Schüler 2013", tolerance = Tolerance::new(16.0, 1e-5))]
     #[inline]
@@ -64,7 +86,7 @@ catalogue! {
     ) -> T::Vec3 {
         let det = duv_dx.x() * duv_dy.y() - duv_dx.y() * duv_dy.x();
         if !positive_finite(det.max(-det)) {
-            return n;
+            return unit_or_self::<T>(n);
         }
         let dp_dy_perp = dp_dy.cross(n);
         let dp_dx_perp = n.cross(dp_dx);
@@ -72,17 +94,19 @@ catalogue! {
         let b = dp_dy_perp * duv_dx.y() + dp_dx_perp * duv_dy.y();
         let scale2 = t.dot(t).max(b.dot(b));
         if !positive_finite(scale2) {
-            return n;
+            return unit_or_self::<T>(n);
         }
         // Scale-invariant frame: both axes by the same 1/√max(|T|², |B|²).
         let inv = T::ONE / scale2.sqrt();
         let m = unpack::<T>(texel, green);
-        (t * (inv * m.x()) + b * (inv * m.y()) + n * m.z()).normalize_or(n)
+        (t * (inv * m.x()) + b * (inv * m.y()) + n * m.z()).normalize_or(unit_or_self::<T>(n))
     }
 
     /// Perturbs the unit geometric normal `n` with a vertex tangent `tangent` and handedness `w`
     /// (glTF's TANGENT.w: the bitangent is w · (n × t)): the tangent is made orthogonal to n
-    /// first (Gram-Schmidt). A tangent parallel to n returns `n`. The result has unit length.
+    /// first (Gram-Schmidt). A tangent parallel to n returns `n` made unit (as does a frame
+    /// that overflows, from an `n` far from unit length). The result has unit length for
+    /// every finite non-zero `n`.
     /// As the tangent approaches n the frame is ill-conditioned in any precision: the `f32`
     /// error grows as 1/sin∠(t, n).
     #[entry(formula = "normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1",
@@ -98,12 +122,12 @@ catalogue! {
         let t = tangent - n * n.dot(tangent);
         let len2 = t.dot(t);
         if !positive_finite(len2) {
-            return n;
+            return unit_or_self::<T>(n);
         }
         let t = t / len2.sqrt();
         let sign = if w < T::ZERO { -T::ONE } else { T::ONE };
         let b = n.cross(t) * sign;
         let m = unpack::<T>(texel, green);
-        (t * m.x() + b * m.y() + n * m.z()).normalize_or(n)
+        (t * m.x() + b * m.y() + n * m.z()).normalize_or(unit_or_self::<T>(n))
     }
 }

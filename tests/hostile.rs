@@ -104,3 +104,76 @@ fn hostile_rows_vary_one_slot_around_an_interior_point() {
         "no row with ξ.x = -1e-3 at an interior α"
     );
 }
+
+#[test]
+fn sh_coefficients_past_the_cap_keep_the_constant_band_s_weight() {
+    // A uniform radiance of 1e34 projects to L00 = 1e34 √(4π) and rounding noise of about
+    // 1e27 in the other bands. Clamping each coefficient to the 1e18 cap on its own gave the
+    // noise the constant band's weight (an irradiance of -2.6e17 upwards); scaled together,
+    // the constant band is the cap and E = π Y00 · 1e18 in every direction.
+    use glam::DVec3;
+    use refshade::ibl::sh9_irradiance;
+    let l00 = 1e34 * (4.0 * std::f64::consts::PI).sqrt();
+    let noise = [1e27, -1e27, 1e27, -1e27, 1e27, -1e27, 1e27, -1e27];
+    let c = |x: f64| DVec3::splat(x);
+    let want = std::f64::consts::PI * 0.28209479177387814 * 1e18;
+    for n in [DVec3::Y, DVec3::X, -DVec3::Z, DVec3::new(0.6, -0.8, 0.0)] {
+        let e = sh9_irradiance::<f64>(
+            n,
+            c(l00),
+            c(noise[0]),
+            c(noise[1]),
+            c(noise[2]),
+            c(noise[3]),
+            c(noise[4]),
+            c(noise[5]),
+            c(noise[6]),
+            c(noise[7]),
+        );
+        assert!((e.x / want - 1.0).abs() < 1e-6, "{n}: {e}");
+        let f = sh9_irradiance::<f32>(
+            n.as_vec3(),
+            glam::Vec3::splat(l00 as f32),
+            glam::Vec3::splat(1e27),
+            glam::Vec3::splat(-1e27),
+            glam::Vec3::splat(1e27),
+            glam::Vec3::splat(-1e27),
+            glam::Vec3::splat(1e27),
+            glam::Vec3::splat(-1e27),
+            glam::Vec3::splat(1e27),
+            glam::Vec3::splat(-1e27),
+        );
+        assert!((f.x as f64 / want - 1.0).abs() < 1e-5, "{n}: {f}");
+    }
+}
+
+#[test]
+fn perturbed_normals_have_unit_length_for_any_finite_nonzero_n() {
+    // n = 1e20 x overflowed the frame in f32 and the fallback returned n as it was.
+    use refshade::normal::{perturb_normal, perturb_normal_tangent, GreenConvention};
+    for scale in [1e-30f32, 1e-6, 1.0, 1e20, 3e38] {
+        for n in [glam::Vec3::X, glam::Vec3::new(0.6, 0.0, -0.8)] {
+            let n = n * scale;
+            let texel = glam::Vec3::new(0.5, 0.5, 1.0);
+            let a = perturb_normal::<f32>(
+                n,
+                glam::Vec3::X,
+                glam::Vec3::Y,
+                glam::Vec2::X,
+                glam::Vec2::Y,
+                texel,
+                GreenConvention::OpenGl,
+            );
+            let b = perturb_normal_tangent::<f32>(
+                n,
+                glam::Vec3::Y,
+                1.0,
+                texel,
+                GreenConvention::OpenGl,
+            );
+            for v in [a, b] {
+                assert!((v.length() - 1.0).abs() < 1e-6, "{n}: {v}");
+            }
+        }
+    }
+}

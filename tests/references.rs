@@ -265,7 +265,8 @@ fn references() -> Vec<(&'static str, Reference)> {
             let (n, dp1, dp2) = (v(0), v(3), v(6));
             let (duv1, duv2) = ((r[9], r[10]), (r[11], r[12]));
             if duv1.0 * duv2.1 - duv1.1 * duv2.0 == 0.0 {
-                return n.to_array().to_vec();
+                // A degenerate mapping leaves the normal, at unit length.
+                return n.try_normalize().unwrap_or(n).to_array().to_vec();
             }
             let (dp2perp, dp1perp) = (dp2.cross(n), n.cross(dp1));
             let t = dp2perp * duv1.0 + dp1perp * duv2.0;

@@ -201,6 +201,11 @@ impl Domain {
                 1e19,
                 1e30,
                 -1e30,
+                // Near the largest f32 and f64 magnitudes: a product with any factor above 1
+                // overflows.
+                3e38,
+                -3e38,
+                1e308,
                 f64::INFINITY,
                 f64::NEG_INFINITY,
                 f64::NAN,
