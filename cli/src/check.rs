@@ -12,6 +12,11 @@ use refshade::inputs::{plan_inputs, HostilePolicy, Plan};
 use refshade::report::{cpu_report, ErrorReport, FunctionReport};
 use serde_json::{json, Value};
 
+/// The values (inputs, reference and results) `check` holds for one function at most: 2²⁷.
+/// At that bound the peak is about 2.2 GB with lavapipe's buffers (2.16 GB for
+/// sh9_irradiance at 3 441 480 rows, 2.23 GB for d_ggx at 26 843 545, `/usr/bin/time -v`).
+pub const CHECK_VALUES: usize = 1 << 27;
+
 /// The functions that also run through the fragment stage by default.
 pub const FRAGMENT_DEFAULT: &[&str] = &["d_ggx", "fresnel_schlick", "uncharted2"];
 
@@ -116,6 +121,21 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         catalogue::find(name)?;
     }
     args.plan(false)?;
+    // The inputs, the reference and the results are held whole: the count is bounded per
+    // function by the values one row holds, before any work.
+    for entry in CATALOGUE
+        .iter()
+        .filter(|e| args.only.is_empty() || args.only.iter().any(|n| n == e.name))
+    {
+        let per_row = entry.real_slots() + entry.uint_slots() + 3 * entry.output.len();
+        let most = CHECK_VALUES / per_row;
+        if args.count > most {
+            return Err(CliError::Usage(format!(
+                "--count {} is past the {most} rows {} may check at once ({per_row} values a row, {CHECK_VALUES} values in all)",
+                args.count, entry.name
+            )));
+        }
+    }
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
         Err(e) if args.require_gpu => return Err(CliError::NoAdapter(e.to_string())),

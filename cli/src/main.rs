@@ -89,6 +89,13 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // A closed pipe (`refshade list | head`) ends the process quietly, as other Unix tools,
+    // instead of panicking in println!.
+    #[cfg(unix)]
+    // SAFETY: restoring a signal's default disposition before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

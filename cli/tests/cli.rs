@@ -829,3 +829,37 @@ fn eval_refuses_numbers_past_the_precision_and_indices_past_the_count() {
         assert!(refshade(&args).status.success(), "{args:?}");
     }
 }
+
+#[test]
+fn check_refuses_a_count_past_its_memory_bound_before_any_work() {
+    for (args, expected) in [
+        (
+            vec!["check", "--count", "1000000000000", "--only", "d_ggx"],
+            "past the 26843545 rows d_ggx may check at once",
+        ),
+        (
+            vec![
+                "check",
+                "--count",
+                "18446744073709551615",
+                "--only",
+                "d_ggx",
+            ],
+            "past the 26843545 rows",
+        ),
+        (
+            vec!["check", "--count", "4000000", "--only", "sh9_irradiance"],
+            "past the 3441480 rows sh9_irradiance",
+        ),
+    ] {
+        let start = std::time::Instant::now();
+        let out = refshade(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(
+            stderr.contains(expected) && stderr.lines().count() == 1,
+            "{stderr}"
+        );
+        assert!(start.elapsed().as_secs_f64() < 1.0);
+    }
+}
