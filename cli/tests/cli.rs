@@ -779,19 +779,7 @@ fn errors_are_one_line_with_every_missing_option_and_no_control_characters() {
     ];
     for (args, expected) in cases {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let start = std::time::Instant::now();
-        let out = refshade(&args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(
-            stderr.contains(expected) && stderr.lines().count() == 1,
-            "{args:?}: {stderr}"
-        );
-        assert!(
-            !stderr.trim_end().chars().any(char::is_control),
-            "{args:?}: {stderr:?}"
-        );
-        assert!(start.elapsed().as_secs_f64() < 1.0, "{args:?}");
+        assert_quick_usage_error(&args, expected);
     }
     assert!(!deep.exists() && !dir.join("new").exists());
     std::fs::remove_dir_all(dir).ok();
@@ -852,14 +840,24 @@ fn check_refuses_a_count_past_its_memory_bound_before_any_work() {
             "past the 3441480 rows sh9_irradiance",
         ),
     ] {
-        let start = std::time::Instant::now();
-        let out = refshade(&args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(
-            stderr.contains(expected) && stderr.lines().count() == 1,
-            "{stderr}"
-        );
-        assert!(start.elapsed().as_secs_f64() < 1.0);
+        assert_quick_usage_error(&args, expected);
     }
+}
+
+/// `refshade args` exits 2 in under a second with one line naming `expected` and no control
+/// characters.
+fn assert_quick_usage_error(args: &[&str], expected: &str) {
+    let start = std::time::Instant::now();
+    let out = refshade(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+    assert!(
+        stderr.contains(expected) && stderr.lines().count() == 1,
+        "{args:?}: {stderr}"
+    );
+    assert!(
+        !stderr.trim_end().chars().any(char::is_control),
+        "{args:?}: {stderr:?}"
+    );
+    assert!(start.elapsed().as_secs_f64() < 1.0, "{args:?}");
 }
