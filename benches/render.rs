@@ -39,7 +39,7 @@ fn main() {
     let start = Instant::now();
     let env = prepare_environment(&scene.env, &EnvironmentSettings::default()).unwrap();
     println!(
-        "environment (builtin sky, 128-texel cube, 6 levels, 256 samples, LUT 32x32): {:.0} ms",
+        "environment (builtin sky, 128-texel cube, 6 levels by convolution, LUT 32x32 by quadrature): {:.0} ms",
         start.elapsed().as_secs_f64() * 1e3
     );
     let mut many = scene.clone();

@@ -223,17 +223,23 @@ impl<'a> Pyramid<'a> {
             let solid_angle = solid_angle as f64;
             // μ's half-range over the cell and the output texel together, as a uniform
             // spread of the same variance: (1 − μ²)(ΔΩ_cell + ΔΩ_out)/12 = Δ²/3.
-            let spread = ((1.0 - mu * mu).max(0.0) * (solid_angle + out_solid_angle) / 4.0).sqrt();
-            if mu < -radius.max(spread) {
+            let spread =
+                || ((1.0 - mu * mu).max(0.0) * (solid_angle + out_solid_angle) / 4.0).sqrt();
+            // Below the horizon by more than the cell's radius and the spread: no weight. (The
+            // spread is computed only where the radius alone does not decide.)
+            if mu < -radius && mu < -spread() {
                 continue;
             }
-            let chord = (2.0 - 2.0 * mu).max(0.0).sqrt();
-            if m > 0 && radius > REFINE * chord.max(width) {
+            // Split while radius > REFINE · max(chord, width), compared squared: chord² =
+            // 2 − 2μ.
+            let chord2 = (2.0 - 2.0 * mu).max(0.0);
+            if m > 0 && radius * radius > REFINE * REFINE * chord2.max(width * width) {
                 for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
                     stack.push((m - 1, face, 2 * x + dx, 2 * y + dy));
                 }
                 continue;
             }
+            let spread = spread();
             read(
                 m as usize,
                 face as usize,

@@ -288,7 +288,40 @@ fn samples(bytes: &[u8], size: usize, kind: Sample) -> Vec<f64> {
         .collect()
 }
 
+/// Whether any data-format-descriptor block of a KTX2 file declares a texel block dimension
+/// of 255 (stored as dimension − 1), which ktx2 0.5 turns into a panic; other faults of the
+/// descriptor are ktx2's to report.
+fn ktx2_dfd_overflows(bytes: &[u8]) -> bool {
+    let word = |at: usize| {
+        bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize)
+    };
+    let (Some(offset), Some(length)) = (word(48), word(52)) else {
+        return false;
+    };
+    let end = offset.saturating_add(length).min(bytes.len());
+    // The section's total length, then blocks of an 8-byte header and their data.
+    let mut at = offset.saturating_add(4);
+    while at.saturating_add(16) <= end {
+        let size = u16::from_le_bytes([bytes[at + 6], bytes[at + 7]]) as usize;
+        if bytes[at + 12..at + 16].contains(&255) {
+            return true;
+        }
+        if size == 0 {
+            break;
+        }
+        at = at.saturating_add(size);
+    }
+    false
+}
+
 fn decode_ktx2(bytes: &[u8]) -> Result<Table, LutFileError> {
+    if ktx2_dfd_overflows(bytes) {
+        return Err(LutFileError::Format(
+            "KTX2: a data format descriptor with a texel block dimension of 256".into(),
+        ));
+    }
     let reader =
         ktx2::Reader::new(bytes).map_err(|e| LutFileError::Format(format!("KTX2: {e:?}")))?;
     let header = reader.header();
