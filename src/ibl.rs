@@ -15,9 +15,7 @@ use crate::real::{Alpha, Real, Roughness, Vector2, Vector3};
 /// The default sample count of [`dfg`] in the catalogue and the command line.
 pub const DFG_DEFAULT_SAMPLES: u32 = 1024;
 
-/// The largest sample count the catalogue accepts: past 2²⁴, `i / n` and the radical inverse
-/// are no longer distinct in `f32`.
-pub const MAX_SAMPLES: u32 = 1 << 24;
+pub use crate::limits::MAX_SAMPLES;
 
 /// Terms per partial sum in [`dfg`].
 pub const DFG_SUM_BLOCK: u32 = 256;

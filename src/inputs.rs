@@ -185,49 +185,101 @@ fn cartesian(axes: &[Vec<f64>], mut emit: impl FnMut(&[f64])) {
 /// slots share the budget evenly (at least 2 values each), choices take every value, and a
 /// sample count with a default keeps it.
 pub fn grid(args: &[Arg], budget: usize) -> Batch {
-    let slots = slot_args(args);
-    let fixed = |a: &Arg| matches!(a.domain, Domain::Choice(_) | Domain::SampleCount);
-    let fixed_points: usize = slots
-        .iter()
-        .filter(|a| fixed(a))
-        .map(|a| grid_axis(a, 2).len())
-        .product();
-    let free = slots.iter().filter(|a| !fixed(a)).count() as i32;
-    let k = if free == 0 {
-        1
-    } else {
-        ((budget / fixed_points.max(1)) as f64)
-            .powf(1.0 / free as f64)
-            .floor()
-            .max(2.0) as usize
-    };
-    // With more continuous slots than the budget affords two values each, the first
-    // log2(budget) of them take two values and the rest sit at their range's midpoint.
-    let per_point = (budget / fixed_points.max(1)).max(1);
-    let varied = if k == 2 {
-        (usize::BITS - 1 - per_point.leading_zeros()) as usize
-    } else {
-        usize::MAX
-    };
-    let mut free_seen = 0;
-    let axes: Vec<Vec<f64>> = slots
-        .iter()
-        .map(|a| {
-            if fixed(a) {
-                return grid_axis(a, k);
+    let grid = Grid::new(args, budget);
+    grid.rows(args, 0, grid.len())
+}
+
+/// The axes of [`grid`], whose rows are made a range at a time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grid {
+    axes: Vec<Vec<f64>>,
+}
+
+impl Grid {
+    /// The grid of about `budget` points over `args`' domains.
+    pub fn new(args: &[Arg], budget: usize) -> Grid {
+        let slots = slot_args(args);
+        let fixed = |a: &Arg| matches!(a.domain, Domain::Choice(_) | Domain::SampleCount);
+        let fixed_points: usize = slots
+            .iter()
+            .filter(|a| fixed(a))
+            .map(|a| grid_axis(a, 2).len())
+            .product();
+        let free = slots.iter().filter(|a| !fixed(a)).count() as i32;
+        let k = if free == 0 {
+            1
+        } else {
+            ((budget / fixed_points.max(1)) as f64)
+                .powf(1.0 / free as f64)
+                .floor()
+                .max(2.0) as usize
+        };
+        // With more continuous slots than the budget affords two values each, the first
+        // log2(budget) of them take two values and the rest sit at their range's midpoint.
+        let per_point = (budget / fixed_points.max(1)).max(1);
+        let varied = if k == 2 {
+            (usize::BITS - 1 - per_point.leading_zeros()) as usize
+        } else {
+            usize::MAX
+        };
+        let mut free_seen = 0;
+        let axes = slots
+            .iter()
+            .map(|a| {
+                if fixed(a) {
+                    return grid_axis(a, k);
+                }
+                free_seen += 1;
+                if free_seen > varied {
+                    let (lo, hi) = a.range();
+                    vec![(lo + hi) / 2.0]
+                } else {
+                    grid_axis(a, k)
+                }
+            })
+            .collect();
+        Grid { axes }
+    }
+
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.axes.iter().map(Vec::len).product()
+    }
+
+    /// True when the grid has no points.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Points `first..first + count` (row-major, the last slot fastest) as rows of `args`.
+    pub fn rows(&self, args: &[Arg], first: usize, count: usize) -> Batch {
+        let mut batch = Batch::new(args);
+        let count = count.min(self.len().saturating_sub(first));
+        if count == 0 {
+            return batch;
+        }
+        // The mixed-radix digits of `first`, then an odometer.
+        let mut index = vec![0usize; self.axes.len()];
+        let mut rest = first;
+        for (d, axis) in self.axes.iter().enumerate().rev() {
+            index[d] = rest % axis.len();
+            rest /= axis.len();
+        }
+        let mut row: Vec<f64> = self.axes.iter().zip(&index).map(|(a, i)| a[*i]).collect();
+        for _ in 0..count {
+            batch.push_slots(args, &row);
+            for d in (0..self.axes.len()).rev() {
+                index[d] += 1;
+                if index[d] < self.axes[d].len() {
+                    row[d] = self.axes[d][index[d]];
+                    break;
+                }
+                index[d] = 0;
+                row[d] = self.axes[d][0];
             }
-            free_seen += 1;
-            if free_seen > varied {
-                let (lo, hi) = a.range();
-                vec![(lo + hi) / 2.0]
-            } else {
-                grid_axis(a, k)
-            }
-        })
-        .collect();
-    let mut batch = Batch::new(args);
-    cartesian(&axes, |row| batch.push_slots(args, row));
-    batch
+        }
+        batch
+    }
 }
 
 /// Every combination of the arguments' in-domain edge cases (docs/SPEC.md's table, within the
@@ -291,17 +343,39 @@ fn random_in(arg: &Arg, rng: &mut SplitMix64) -> f64 {
 
 /// `count` seeded random points inside the range of every slot.
 pub fn random(args: &[Arg], seed: u64, count: usize) -> Batch {
-    let slots = slot_args(args);
-    let mut rng = SplitMix64::new(seed);
-    let mut batch = Batch::new(args);
-    let mut row = vec![0.0; slots.len()];
-    for _ in 0..count {
-        for (value, a) in row.iter_mut().zip(&slots) {
-            *value = random_in(a, &mut rng);
+    RandomRows::new(seed).rows(args, count)
+}
+
+/// The stream of [`random`]'s points, made a batch at a time: `rows(n)` then `rows(m)` are
+/// the first `n + m` rows of `random(seed, n + m)`.
+#[derive(Clone, Debug)]
+pub struct RandomRows {
+    rng: SplitMix64,
+}
+
+impl RandomRows {
+    /// The stream of `seed`.
+    pub fn new(seed: u64) -> RandomRows {
+        RandomRows {
+            rng: SplitMix64::new(seed),
         }
-        batch.push_slots(args, &row);
     }
-    batch
+
+    /// The next `count` rows.
+    pub fn rows(&mut self, args: &[Arg], count: usize) -> Batch {
+        let slots = slot_args(args);
+        let mut batch = Batch::new(args);
+        batch.reals.reserve(count * batch.real_slots);
+        batch.uints.reserve(count * batch.uint_slots);
+        let mut row = vec![0.0; slots.len()];
+        for _ in 0..count {
+            for (value, a) in row.iter_mut().zip(&slots) {
+                *value = random_in(a, &mut self.rng);
+            }
+            batch.push_slots(args, &row);
+        }
+        batch
+    }
 }
 
 /// The hostile table: each slot in turn takes every hostile value of its domain while the
@@ -475,20 +549,158 @@ impl Planned {
 }
 
 /// The inputs of a plan: a grid over a quarter of the rows, seeded random rows for the rest
-/// of `count` after the edge cases, the edge cases, and the hostile table.
+/// of `count` after the edge cases, the edge cases, and the hostile table. It holds every
+/// row; [`stream_inputs`] makes the domain rows a chunk at a time.
 pub fn plan_inputs(args: &[Arg], plan: &Plan) -> Planned {
+    let mut streamed = stream_inputs(args, plan);
+    let mut domain = Batch::new(args);
+    while let Some((_, chunk)) = streamed.domain.next_chunk(CHUNK_ROWS) {
+        domain.extend(&chunk);
+    }
+    Planned {
+        domain,
+        edges: streamed.edges,
+        hostile: streamed.hostile,
+    }
+}
+
+/// Rows [`plan_inputs`] makes at a time.
+const CHUNK_ROWS: usize = 1 << 16;
+
+/// The inputs of a plan with the domain rows to come a chunk at a time, so that memory does
+/// not grow with the count: the same rows as [`plan_inputs`], in the same order.
+#[derive(Clone, Debug)]
+pub struct Streamed<'a> {
+    /// The domain rows, to come.
+    pub domain: DomainRows<'a>,
+    /// Every combination of the in-range edge cases (as [`Planned::edges`]).
+    pub edges: Batch,
+    /// The hostile table (as [`Planned::hostile`]; empty under [`HostilePolicy::Skip`]).
+    pub hostile: Batch,
+}
+
+/// The domain rows of a plan: the grid's points, then the seeded random rows.
+#[derive(Clone, Debug)]
+pub struct DomainRows<'a> {
+    args: &'a [Arg],
+    grid: Grid,
+    random: RandomRows,
+    len: usize,
+    at: usize,
+}
+
+impl DomainRows<'_> {
+    /// Rows in all, made and to come.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// True when the plan has no domain rows.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The next chunk of at most `max_rows` rows (at least one), with the index of its first
+    /// row; `None` after the last.
+    pub fn next_chunk(&mut self, max_rows: usize) -> Option<(usize, Batch)> {
+        let first = self.at;
+        let n = max_rows.max(1).min(self.len - first);
+        if n == 0 {
+            return None;
+        }
+        let on_grid = n.min(self.grid.len().saturating_sub(first));
+        let mut chunk = self.grid.rows(self.args, first, on_grid);
+        if on_grid < n {
+            chunk.extend(&self.random.rows(self.args, n - on_grid));
+        }
+        self.at += n;
+        Some((first, chunk))
+    }
+}
+
+/// The inputs of a plan, the domain rows to come ([`Streamed`]).
+pub fn stream_inputs<'a>(args: &'a [Arg], plan: &Plan) -> Streamed<'a> {
     let edges = edges(args);
-    let mut domain = grid(args, plan.count / 4);
-    let rest = plan.count.saturating_sub(domain.len() + edges.len());
-    domain.extend(&random(args, plan.seed, rest));
+    let grid = Grid::new(args, plan.count / 4);
+    let rest = plan.count.saturating_sub(grid.len() + edges.len());
     let hostile = if plan.hostile == HostilePolicy::Skip {
         Batch::new(args)
     } else {
         hostile(args, plan.seed ^ 0xBAD, 2000)
     };
-    Planned {
-        domain,
+    Streamed {
+        domain: DomainRows {
+            args,
+            len: grid.len() + rest,
+            grid,
+            random: RandomRows::new(plan.seed),
+            at: 0,
+        },
         edges,
         hostile,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalogue::find;
+
+    /// The grid's rows, a range at a time, are the rows of every combination of its axes.
+    #[test]
+    fn grid_ranges_are_the_cartesian_product_in_order() {
+        for name in [
+            "d_ggx",
+            "sh9_irradiance",
+            "dfg",
+            "hammersley",
+            "perturb_normal",
+        ] {
+            let args = find(name).unwrap().args;
+            let grid = Grid::new(args, 5000);
+            let mut whole = Batch::new(args);
+            cartesian(&grid.axes, |row| whole.push_slots(args, row));
+            assert_eq!(grid.len(), whole.len(), "{name}");
+            let mut pieces = Batch::new(args);
+            let mut first = 0;
+            for n in [1, 7, 333, 1024, usize::MAX] {
+                let part = grid.rows(args, first, n);
+                first += part.len();
+                pieces.extend(&part);
+            }
+            assert_eq!(pieces, whole, "{name}");
+        }
+    }
+
+    /// Chunks of the domain, of any size, are the rows a plan holds whole, in order.
+    #[test]
+    fn streamed_chunks_are_the_planned_domain() {
+        let plan = Plan {
+            count: 30_000,
+            ..Plan::default()
+        };
+        for name in ["d_ggx", "sh9_irradiance", "hammersley"] {
+            let args = find(name).unwrap().args;
+            let grid = Grid::new(args, plan.count / 4);
+            let edges = edges(args);
+            let mut whole = grid.rows(args, 0, grid.len());
+            whole.extend(&random(
+                args,
+                plan.seed,
+                plan.count - grid.len() - edges.len(),
+            ));
+            for max_rows in [1000, 4097, 1 << 20] {
+                let mut s = stream_inputs(args, &plan);
+                assert_eq!(s.domain.len(), whole.len());
+                let mut got = Batch::new(args);
+                while let Some((first, chunk)) = s.domain.next_chunk(max_rows) {
+                    assert_eq!(first, got.len());
+                    assert!(chunk.len() <= max_rows);
+                    got.extend(&chunk);
+                }
+                assert_eq!(got, whole, "{name} in chunks of {max_rows}");
+                assert_eq!(s.edges, edges);
+            }
+        }
     }
 }

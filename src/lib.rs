@@ -12,6 +12,7 @@ pub mod gpu;
 pub mod ibl;
 pub mod inputs;
 pub mod light;
+pub mod limits;
 pub mod lut;
 pub mod material;
 pub mod measure;

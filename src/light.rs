@@ -64,8 +64,7 @@ choice! {
     }
 }
 
-/// The most lights one shading pass takes: the length of the WGSL `LightList` array.
-pub const MAX_LIGHTS: usize = 100;
+pub use crate::limits::MAX_LIGHTS;
 
 /// A punctual light (glTF KHR_lights_punctual).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,16 +4,24 @@ use crate::catalogue::{Entry, InputError, Tolerance};
 use crate::inputs::Batch;
 
 /// The spacing of `f32` values at `|x|` (one ULP), with the subnormal spacing as its floor.
+/// Read from `x`'s exponent bits, so that it is exact at every power of two.
 pub fn ulp_f32(x: f64) -> f64 {
+    ulp_f32_and_inverse(x).0
+}
+
+/// [`ulp_f32`] and its inverse (both powers of two, or infinity and 0 at a non-finite `x`).
+fn ulp_f32_and_inverse(x: f64) -> (f64, f64) {
     let a = x.abs();
     if !a.is_finite() {
-        return f64::INFINITY;
+        return (f64::INFINITY, 0.0);
     }
-    let min_normal = f32::MIN_POSITIVE as f64;
-    if a < min_normal {
-        return 2f64.powi(-149);
-    }
-    2f64.powi(a.log2().floor() as i32 - 23)
+    let exponent = if a < f32::MIN_POSITIVE as f64 {
+        -149 + 23
+    } else {
+        ((a.to_bits() >> 52) & 0x7ff) as i64 - 1023
+    };
+    let power = |e: i64| f64::from_bits(((e + 1023) as u64) << 52);
+    (power(exponent - 23), power(23 - exponent))
 }
 
 /// The error of one approximate value: (ULPs of `f32` at the reference, absolute, relative).
@@ -58,9 +66,9 @@ pub struct Stats {
     pub worst_row: Option<usize>,
     /// The first row counted in `nonfinite`.
     pub first_nonfinite: Option<usize>,
-    /// Each finite row's largest error in ULPs (over its components), in row order, for
-    /// [`Stats::percentile`].
-    pub row_ulps: Vec<f32>,
+    /// Each finite row's largest error in ULPs (over its components), binned for
+    /// [`Stats::percentile`]: memory stays the same whatever the count.
+    pub row_ulps: UlpHistogram,
     /// Sum over the finite components of the signed error (value − reference) as a share
     /// of the component's bound, max(ulp · ULP(reference), abs), clipped to [−1, 1]; see
     /// [`Stats::bias`].
@@ -95,44 +103,44 @@ impl Stats {
         }
     }
 
-    /// [`Stats::percentile`] of each of `ps`, from one sort.
+    /// [`Stats::percentile`] of each of `ps`.
     pub fn percentiles<const N: usize>(&self, ps: [f64; N]) -> [f64; N] {
-        if self.row_ulps.is_empty() {
-            return [0.0; N];
-        }
-        let mut sorted = self.row_ulps.clone();
-        sorted.sort_unstable_by(|a, b| a.total_cmp(b));
-        ps.map(|p| {
-            let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len()) - 1;
-            f64::from(sorted[rank])
-        })
+        ps.map(|p| self.row_ulps.quantile(p))
     }
 
     /// Adds one result's components against the reference's.
     pub fn add(&mut self, row: usize, values: &[f64], reference: &[f64], tolerance: &Tolerance) {
         self.count += 1;
-        let errors: Vec<(f64, f64, f64)> = values
-            .iter()
-            .zip(reference)
-            .map(|(v, r)| error_of(*v, *r))
-            .collect();
-        if errors.iter().any(|e| e.0.is_infinite()) {
+        let pairs = || values.iter().copied().zip(reference.iter().copied());
+        // A component that is non-finite (in the result or the reference) and not the
+        // same as the reference's makes the row non-finite (error_of's infinite error).
+        let differs = |(v, r): (f64, f64)| v != r && !(v.is_nan() && r.is_nan());
+        if pairs().any(|p| differs(p) && !(p.0.is_finite() && p.1.is_finite())) {
             self.nonfinite += 1;
             self.first_nonfinite.get_or_insert(row);
             return;
         }
-        for (v, r) in values.iter().zip(reference) {
-            let bound = (tolerance.ulp * ulp_f32(*r)).max(tolerance.abs);
+        let mut failed = false;
+        let mut row_ulp = 0.0f64;
+        for (v, r) in pairs() {
+            if !differs((v, r)) {
+                // Equal (infinities and NaNs among them): no error, no signed share.
+                if tolerance.ulp > 0.0 || tolerance.abs > 0.0 {
+                    self.signed_count += 1;
+                }
+                continue;
+            }
+            let (spacing, per_spacing) = ulp_f32_and_inverse(r);
+            let abs = (v - r).abs();
+            // The spacing is a power of two: multiplying by its inverse is exact.
+            let ulp = abs * per_spacing;
+            let bound = (tolerance.ulp * spacing).max(tolerance.abs);
             if bound > 0.0 {
                 self.signed_share_sum += ((v - r) / bound).clamp(-1.0, 1.0);
                 self.signed_count += 1;
             }
-        }
-        let mut failed = false;
-        let mut row_ulp = 0.0f64;
-        for (ulp, abs, rel) in errors {
-            if rel.is_finite() {
-                self.max_rel = self.max_rel.max(rel);
+            if r != 0.0 {
+                self.max_rel = self.max_rel.max(abs / r.abs());
             }
             self.max_abs = self.max_abs.max(abs);
             row_ulp = row_ulp.max(ulp);
@@ -148,8 +156,111 @@ impl Stats {
             }
             failed |= !tolerance.admits(ulp, abs);
         }
-        self.row_ulps.push(row_ulp as f32);
+        self.row_ulps.add(row_ulp as f32);
         self.failures += failed as usize;
+    }
+}
+
+impl Stats {
+    /// Takes in the rows of `other` (rows other than this one's): the result is what adding
+    /// every row to one `Stats` gives, the worst row and the first non-finite row the same
+    /// whatever the order of the rows between the two, ties going to the lower row.
+    pub fn merge(&mut self, other: &Stats) {
+        let earlier = |a: Option<usize>, b: Option<usize>| match (a, b) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        // The worst row is that of the largest error beyond the absolute bound, or (with none
+        // beyond it) of the largest error.
+        let key = |s: &Stats| (s.max_ulp_beyond_abs, s.max_ulp);
+        let (mine, theirs) = (key(self), key(other));
+        let take = other.worst_row.is_some()
+            && (self.worst_row.is_none()
+                || theirs > mine
+                || (theirs == mine && other.worst_row < self.worst_row));
+        if take {
+            self.worst_row = other.worst_row;
+        }
+        self.count += other.count;
+        self.max_abs = self.max_abs.max(other.max_abs);
+        self.max_rel = self.max_rel.max(other.max_rel);
+        self.max_ulp = self.max_ulp.max(other.max_ulp);
+        self.max_ulp_beyond_abs = self.max_ulp_beyond_abs.max(other.max_ulp_beyond_abs);
+        self.failures += other.failures;
+        self.nonfinite += other.nonfinite;
+        self.first_nonfinite = earlier(self.first_nonfinite, other.first_nonfinite);
+        self.row_ulps.merge(&other.row_ulps);
+        self.signed_share_sum += other.signed_share_sum;
+        self.signed_count += other.signed_count;
+    }
+}
+
+/// Counts of non-negative `f32` values in bins of their 11 leading significant bits: the
+/// quantiles of any number of rows in 2 MiB, each exact to 1 part in 2048 (rounded down).
+/// The bins are allocated at the first value.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UlpHistogram {
+    bins: Vec<u64>,
+    total: u64,
+}
+
+impl UlpHistogram {
+    /// Bits of an `f32` below those a bin keeps (23 mantissa bits less 10).
+    const DROPPED: u32 = 13;
+
+    /// Counts `value` (taken as 0 when negative or NaN, as `f32::MAX` when infinite).
+    pub fn add(&mut self, value: f32) {
+        if self.bins.is_empty() {
+            self.bins = vec![0; 1 << (31 - Self::DROPPED)];
+        }
+        let v = if value >= 0.0 {
+            value.min(f32::MAX)
+        } else {
+            0.0
+        };
+        self.bins[(v.to_bits() >> Self::DROPPED) as usize] += 1;
+        self.total += 1;
+    }
+
+    /// Takes in `other`'s counts.
+    pub fn merge(&mut self, other: &UlpHistogram) {
+        if other.total == 0 {
+            return;
+        }
+        if self.bins.is_empty() {
+            self.bins = vec![0; other.bins.len()];
+        }
+        for (a, b) in self.bins.iter_mut().zip(&other.bins) {
+            *a += b;
+        }
+        self.total += other.total;
+    }
+
+    /// Values counted.
+    pub fn len(&self) -> u64 {
+        self.total
+    }
+
+    /// True when nothing was counted.
+    pub fn is_empty(&self) -> bool {
+        self.total == 0
+    }
+
+    /// The `p`-quantile (0 to 1) by the nearest rank, as the lower edge of its bin; 0 when
+    /// empty.
+    pub fn quantile(&self, p: f64) -> f64 {
+        if self.total == 0 {
+            return 0.0;
+        }
+        let rank = ((p * self.total as f64).ceil() as u64).clamp(1, self.total);
+        let mut seen = 0;
+        for (bin, n) in self.bins.iter().enumerate() {
+            seen += n;
+            if seen >= rank {
+                return f64::from(f32::from_bits((bin as u32) << Self::DROPPED));
+            }
+        }
+        unreachable!("the bins hold every value counted")
     }
 }
 
@@ -258,6 +369,14 @@ mod tests {
         assert_eq!(ulp_f32(0.75), f32::EPSILON as f64 / 2.0);
         assert_eq!(ulp_f32(-3.0), 2.0 * f32::EPSILON as f64);
         assert_eq!(ulp_f32(0.0), 2f64.powi(-149));
+        // Just below a power of two the spacing is that of the binade below, which a
+        // rounded log2 misses.
+        let below = 2f64.powi(100) * (1.0 - f64::EPSILON / 2.0);
+        assert_eq!(ulp_f32(below), 2f64.powi(99 - 23));
+        for x in [0.0, 1e-45, 1e-39, 1.0, 0.75, -3.0, below, 3e38, 1e300] {
+            let (u, inverse) = ulp_f32_and_inverse(x);
+            assert_eq!((u, u * inverse), (ulp_f32(x), 1.0), "{x}");
+        }
         let next = f32::from_bits(1.0f32.to_bits() + 1) as f64;
         assert_eq!(error_of(next, 1.0).0, 1.0);
         assert_eq!(error_of(f64::NAN, f64::NAN), (0.0, 0.0, 0.0));
@@ -296,6 +415,102 @@ mod tests {
         assert_eq!(s.percentile(0.99), 990.0);
         assert_eq!(s.percentile(0.999), 999.0);
         assert_eq!(s.percentile(1.0), 1000.0);
+    }
+
+    #[test]
+    fn merged_stats_are_the_stats_of_all_the_rows() {
+        let tol = Tolerance::new(4.0, 1e-9);
+        let eps = f32::EPSILON as f64;
+        // Errors that rise and fall, two rows of each size (ties), one beyond the bound,
+        // one NaN, and components near zero that the absolute bound admits.
+        let row = |k: usize| -> ([f64; 2], [f64; 2]) {
+            let e = ((k * 7919) % 13) as f64;
+            let v = match k {
+                40 => f64::NAN,
+                55 | 77 => 1.0 + 30.0 * eps,
+                _ => 1.0 + e * eps,
+            };
+            ([v, 1e-10 * (k % 3) as f64], [1.0, 0.0])
+        };
+        let mut whole = Stats::default();
+        for k in 0..100 {
+            let (v, r) = row(k);
+            whole.add(k, &v, &r, &tol);
+        }
+        for split in [0, 1, 39, 41, 55, 56, 99, 100] {
+            let (mut a, mut b) = (Stats::default(), Stats::default());
+            for k in 0..100 {
+                let (v, r) = row(k);
+                if k < split {
+                    a.add(k, &v, &r, &tol)
+                } else {
+                    b.add(k, &v, &r, &tol)
+                }
+            }
+            let mut ab = a.clone();
+            ab.merge(&b);
+            let mut ba = b.clone();
+            ba.merge(&a);
+            for merged in [ab, ba] {
+                assert_eq!(merged.worst_row, whole.worst_row, "split at {split}");
+                assert_eq!(merged.first_nonfinite, whole.first_nonfinite);
+                assert_eq!(
+                    merged.percentiles([0.5, 0.99]),
+                    whole.percentiles([0.5, 0.99])
+                );
+                assert_eq!(
+                    (
+                        merged.count,
+                        merged.failures,
+                        merged.nonfinite,
+                        merged.signed_count
+                    ),
+                    (
+                        whole.count,
+                        whole.failures,
+                        whole.nonfinite,
+                        whole.signed_count
+                    )
+                );
+                assert_eq!(
+                    (
+                        merged.max_ulp,
+                        merged.max_ulp_beyond_abs,
+                        merged.max_abs,
+                        merged.max_rel
+                    ),
+                    (
+                        whole.max_ulp,
+                        whole.max_ulp_beyond_abs,
+                        whole.max_abs,
+                        whole.max_rel
+                    )
+                );
+                assert!((merged.signed_share_sum - whole.signed_share_sum).abs() < 1e-12);
+            }
+        }
+        assert_eq!(
+            (whole.worst_row, whole.first_nonfinite),
+            (Some(55), Some(40))
+        );
+    }
+
+    #[test]
+    fn histogram_quantiles_round_down_to_one_part_in_2048() {
+        let mut h = UlpHistogram::default();
+        assert_eq!((h.quantile(0.5), h.len()), (0.0, 0));
+        for v in [0.25f32, 1.0, 4097.0, 1e30, f32::INFINITY, -1.0, f32::NAN] {
+            h.add(v);
+        }
+        assert_eq!(h.len(), 7);
+        // -1 and NaN count as 0; 4097 lies in the bin of 4096; infinity as f32::MAX.
+        assert_eq!(h.quantile(2.0 / 7.0), 0.0);
+        assert_eq!(h.quantile(3.0 / 7.0), 0.25);
+        assert_eq!(h.quantile(5.0 / 7.0), 4096.0);
+        let top = h.quantile(1.0);
+        assert!((f32::MAX as f64 * (1.0 - 1.0 / 2048.0)..=f32::MAX as f64).contains(&top));
+        let big = h.quantile(6.0 / 7.0);
+        assert!((1e30 * (1.0 - 1.0 / 2048.0)..=1e30).contains(&big));
     }
 
     #[test]

@@ -4,7 +4,8 @@
 
 use crate::catalogue::{Entry, Tolerance};
 use crate::inputs::Batch;
-use crate::measure::compare;
+use crate::inputs::{stream_inputs, Plan};
+use crate::measure::{evaluate, Stats};
 
 /// Largest error between two sets of results, in the terms of [`crate::measure`].
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -40,44 +41,181 @@ pub struct ErrorReport {
 }
 
 impl ErrorReport {
-    /// Compares `values` (flattened, `components` per row, one row per entry of `rows`)
-    /// with `reference` (flattened over all of `batch`), through [`compare`].
-    pub(crate) fn measure(
+    /// Whether every row was finite where the reference is, and within the tolerance.
+    pub fn pass(&self) -> bool {
+        self.failures == 0 && self.nonfinite == 0
+    }
+}
+
+/// An [`ErrorReport`] built a chunk of rows at a time: its memory does not grow with the rows.
+/// A large chunk is tallied on every core, each keeping its own share, merged at the end.
+#[derive(Clone, Debug)]
+pub(crate) struct Tally {
+    parts: Vec<Part>,
+}
+
+/// One core's share of a [`Tally`].
+#[derive(Clone, Debug)]
+struct Part {
+    stats: Stats,
+    components: usize,
+    tolerance: Tolerance,
+    widened: Vec<f64>,
+    worst_input: Vec<f64>,
+    nonfinite_input: Vec<f64>,
+    identical: Option<usize>,
+}
+
+/// Rows below which a chunk is tallied on one core.
+const PARALLEL_ROWS: usize = 1 << 14;
+
+impl Tally {
+    /// An empty tally of results of `components` components against `tolerance`.
+    pub(crate) fn new(components: usize, tolerance: Tolerance) -> Tally {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let part = Part {
+            stats: Stats::default(),
+            components,
+            tolerance,
+            widened: vec![0.0; components],
+            worst_input: Vec::new(),
+            nonfinite_input: Vec::new(),
+            identical: None,
+        };
+        Tally {
+            parts: vec![part; threads.max(1)],
+        }
+    }
+
+    /// Adds the rows `rows` of `batch` (whose row 0 is row `first` of the whole run):
+    /// `values` holds their results, one row per entry of `rows`; `reference` and `cpu_f32`
+    /// hold every row of `batch`.
+    pub(crate) fn add(
+        &mut self,
         batch: &Batch,
+        first: usize,
         rows: &[usize],
-        components: usize,
         values: &[f32],
         reference: &[f64],
         cpu_f32: Option<&[f32]>,
-        tolerance: &Tolerance,
-    ) -> ErrorReport {
-        let stats = compare(
-            rows.iter().copied(),
-            components,
+    ) {
+        let chunk = Chunk {
+            batch,
+            first,
+            rows,
             values,
             reference,
-            tolerance,
-        );
-        let identical = cpu_f32.map_or(0, |cpu| {
-            rows.iter()
-                .enumerate()
-                .filter(|&(k, &row)| {
-                    let got = &values[k * components..(k + 1) * components];
-                    let cpu = &cpu[row * components..(row + 1) * components];
-                    cpu.iter().zip(got).all(|(a, b)| a.to_bits() == b.to_bits())
-                })
-                .count()
-        });
-        let input = |row: Option<usize>| {
-            row.map_or_else(Vec::new, |row| {
-                let (reals, uints) = batch.row(row);
-                reals
-                    .iter()
-                    .copied()
-                    .chain(uints.iter().map(|u| *u as f64))
-                    .collect()
-            })
+            cpu_f32,
         };
+        if rows.len() < PARALLEL_ROWS || self.parts.len() == 1 {
+            self.parts[0].add(&chunk);
+            return;
+        }
+        let os = self.parts[0].components;
+        let share = rows.len().div_ceil(self.parts.len());
+        std::thread::scope(|scope| {
+            for (k, part) in self.parts.iter_mut().enumerate() {
+                let (lo, hi) = (
+                    (k * share).min(rows.len()),
+                    ((k + 1) * share).min(rows.len()),
+                );
+                let slice = Chunk {
+                    rows: &rows[lo..hi],
+                    values: &values[lo * os..hi * os],
+                    ..chunk
+                };
+                scope.spawn(move || part.add(&slice));
+            }
+        });
+    }
+
+    /// Rows added so far.
+    pub(crate) fn count(&self) -> usize {
+        self.parts.iter().map(|p| p.stats.count).sum()
+    }
+
+    /// The report of every row added.
+    pub(crate) fn finish(self) -> ErrorReport {
+        let mut parts = self.parts.into_iter();
+        let mut whole = parts.next().expect("a tally has a part");
+        for part in parts {
+            whole.merge(part);
+        }
+        whole.finish()
+    }
+}
+
+/// Rows of a chunk to tally ([`Tally::add`]'s arguments).
+#[derive(Clone, Copy)]
+struct Chunk<'a> {
+    batch: &'a Batch,
+    first: usize,
+    rows: &'a [usize],
+    values: &'a [f32],
+    reference: &'a [f64],
+    cpu_f32: Option<&'a [f32]>,
+}
+
+impl Part {
+    fn add(&mut self, chunk: &Chunk<'_>) {
+        let Chunk {
+            batch,
+            first,
+            rows,
+            values,
+            reference,
+            cpu_f32,
+        } = *chunk;
+        let os = self.components;
+        let (worst, nonfinite) = (self.stats.worst_row, self.stats.first_nonfinite);
+        for (k, &row) in rows.iter().enumerate() {
+            let got = &values[k * os..(k + 1) * os];
+            for (w, v) in self.widened.iter_mut().zip(got) {
+                *w = f64::from(*v);
+            }
+            let want = &reference[row * os..(row + 1) * os];
+            self.stats
+                .add(first + row, &self.widened, want, &self.tolerance);
+            if let Some(cpu) = cpu_f32 {
+                let cpu = &cpu[row * os..(row + 1) * os];
+                let same = cpu.iter().zip(got).all(|(a, b)| a.to_bits() == b.to_bits());
+                *self.identical.get_or_insert(0) += same as usize;
+            }
+        }
+        let input = |row: usize| -> Vec<f64> {
+            let (reals, uints) = batch.row(row - first);
+            reals
+                .iter()
+                .copied()
+                .chain(uints.iter().map(|u| f64::from(*u)))
+                .collect()
+        };
+        if self.stats.worst_row != worst {
+            self.worst_input = self.stats.worst_row.map_or_else(Vec::new, input);
+        }
+        if self.stats.first_nonfinite != nonfinite {
+            self.nonfinite_input = self.stats.first_nonfinite.map_or_else(Vec::new, input);
+        }
+    }
+
+    /// Takes in `other`'s rows, keeping the inputs of the merged worst and first non-finite
+    /// rows.
+    fn merge(&mut self, other: Part) {
+        let (worst, nonfinite) = (self.stats.worst_row, self.stats.first_nonfinite);
+        self.stats.merge(&other.stats);
+        if self.stats.worst_row != worst {
+            self.worst_input = other.worst_input;
+        }
+        if self.stats.first_nonfinite != nonfinite {
+            self.nonfinite_input = other.nonfinite_input;
+        }
+        if let Some(n) = other.identical {
+            *self.identical.get_or_insert(0) += n;
+        }
+    }
+
+    fn finish(self) -> ErrorReport {
+        let stats = self.stats;
         let [p50_ulp, p99_ulp, p999_ulp] = stats.percentiles([0.5, 0.99, 0.999]);
         ErrorReport {
             max_abs: stats.max_abs,
@@ -87,19 +225,16 @@ impl ErrorReport {
             p99_ulp,
             p999_ulp,
             bias: stats.bias(),
-            bit_identical: (cpu_f32.is_some() && !rows.is_empty())
-                .then(|| identical as f64 / rows.len() as f64),
-            worst_input: input(stats.worst_row),
+            bit_identical: self
+                .identical
+                .filter(|_| stats.count > 0)
+                .map(|n| n as f64 / stats.count as f64),
+            worst_input: self.worst_input,
             failures: stats.failures,
             nonfinite: stats.nonfinite,
-            nonfinite_input: input(stats.first_nonfinite),
-            count: rows.len(),
+            nonfinite_input: self.nonfinite_input,
+            count: stats.count,
         }
-    }
-
-    /// Whether every row was finite where the reference is, and within the tolerance.
-    pub fn pass(&self) -> bool {
-        self.failures == 0 && self.nonfinite == 0
     }
 }
 
@@ -263,20 +398,44 @@ impl FunctionReport {
 /// A report with the CPU column alone (what `refshade check` shows without an adapter).
 pub fn cpu_report(entry: &Entry, batch: &Batch, reference: &[f64], cpu: &[f32]) -> FunctionReport {
     let all: Vec<usize> = (0..batch.len()).collect();
-    let cpu_f32 = ErrorReport::measure(
-        batch,
-        &all,
-        entry.output.len(),
-        cpu,
-        reference,
-        None,
-        &entry.tolerance,
-    );
+    let mut tally = Tally::new(entry.output.len(), entry.tolerance);
+    tally.add(batch, 0, &all, cpu, reference, None);
+    cpu_column(entry, tally)
+}
+
+/// [`cpu_report`] over a plan's domain rows and edge cases, made and measured a chunk of
+/// [`check_chunk_rows`] rows at a time, so that memory does not grow with `plan.count`.
+pub fn cpu_check(entry: &Entry, plan: &Plan) -> FunctionReport {
+    let mut streamed = stream_inputs(entry.args, plan);
+    let mut tally = Tally::new(entry.output.len(), entry.tolerance);
+    let chunk_rows = check_chunk_rows(entry.real_slots(), entry.uint_slots(), entry.output.len());
+    let mut add = |first: usize, batch: &Batch| {
+        let (reference, cpu) = evaluate(entry, batch);
+        let all: Vec<usize> = (0..batch.len()).collect();
+        tally.add(batch, first, &all, &cpu, &reference, None);
+    };
+    while let Some((first, chunk)) = streamed.domain.next_chunk(chunk_rows) {
+        add(first, &chunk);
+    }
+    add(streamed.domain.len(), &streamed.edges);
+    cpu_column(entry, tally)
+}
+
+pub use crate::limits::CHECK_CHUNK_VALUES as CHUNK_VALUES;
+
+/// Rows in a chunk of a streamed check of a function with these slots and components: at
+/// most [`CHUNK_VALUES`] values, and at most 2¹⁸ rows (a GPU dispatch's).
+pub fn check_chunk_rows(real_slots: usize, uint_slots: usize, components: usize) -> usize {
+    let per_row = real_slots + uint_slots + 3 * components;
+    (CHUNK_VALUES / per_row.max(1)).clamp(1, 1 << 18)
+}
+
+fn cpu_column(entry: &Entry, tally: Tally) -> FunctionReport {
     let mut report = FunctionReport {
         name: entry.name.to_string(),
-        count: batch.len(),
+        count: tally.count(),
         tolerance: entry.tolerance,
-        cpu_f32: Some(cpu_f32),
+        cpu_f32: Some(tally.finish()),
         ..FunctionReport::default()
     };
     report.settle();

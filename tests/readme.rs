@@ -46,3 +46,13 @@ fn assert_example_in(readme: &str, example: &str) {
         body.join("\n")
     );
 }
+
+#[test]
+fn docs_limits_holds_every_limit_as_declared() {
+    let doc = include_str!("../docs/limits.md");
+    let table = refshade::limits::markdown_table();
+    assert!(
+        doc.contains(&table),
+        "docs/limits.md's table differs from refshade::limits; it should read:\n{table}"
+    );
+}

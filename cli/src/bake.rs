@@ -257,9 +257,10 @@ fn write_cube(cube: &refshade::env::Cube, path: &Path) -> Result<(), CliError> {
 }
 
 pub fn prefilter(args: &PrefilterArgs) -> Result<ExitCode, CliError> {
-    if args.size == 0 || args.size > 4096 {
+    if args.size == 0 || args.size > refshade::limits::PREFILTER_MAX_SIZE {
         return Err(CliError::Usage(format!(
-            "--size must be in [1, 4096], got {}",
+            "--size must be in [1, {}], got {}",
+            refshade::limits::PREFILTER_MAX_SIZE,
             args.size
         )));
     }

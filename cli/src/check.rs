@@ -8,14 +8,11 @@ use crate::device::{self, Gpu};
 use crate::CliError;
 use clap::Args;
 use refshade::catalogue::{self, CATALOGUE};
-use refshade::inputs::{plan_inputs, HostilePolicy, Plan};
-use refshade::report::{cpu_report, ErrorReport, FunctionReport};
+use refshade::inputs::{HostilePolicy, Plan};
+use refshade::report::{cpu_check, ErrorReport, FunctionReport};
 use serde_json::{json, Value};
 
-/// The values (inputs, reference and results) `check` holds for one function at most: 2²⁷.
-/// At that bound the peak is about 2.2 GB with lavapipe's buffers (2.16 GB for
-/// sh9_irradiance at 3 441 480 rows, 2.23 GB for d_ggx at 26 843 545, `/usr/bin/time -v`).
-pub const CHECK_VALUES: usize = 1 << 27;
+pub use refshade::limits::MAX_CHECK_COUNT;
 
 /// The functions that also run through the fragment stage by default.
 pub const FRAGMENT_DEFAULT: &[&str] = &["d_ggx", "fresnel_schlick", "uncharted2"];
@@ -87,8 +84,11 @@ impl CheckArgs {
 
     /// The plan of `--count`, `--seed` and `--hostile`.
     pub fn plan(&self, fragment: bool) -> Result<Plan, CliError> {
-        if self.count == 0 {
-            return Err(CliError::Usage("--count must be at least 1".into()));
+        if self.count == 0 || self.count > MAX_CHECK_COUNT {
+            return Err(CliError::Usage(format!(
+                "--count must be in 1 to {MAX_CHECK_COUNT}, got {}",
+                self.count
+            )));
         }
         Ok(Plan {
             count: self.count,
@@ -121,21 +121,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         catalogue::find(name)?;
     }
     args.plan(false)?;
-    // The inputs, the reference and the results are held whole: the count is bounded per
-    // function by the values one row holds, before any work.
-    for entry in CATALOGUE
-        .iter()
-        .filter(|e| args.only.is_empty() || args.only.iter().any(|n| n == e.name))
-    {
-        let per_row = entry.real_slots() + entry.uint_slots() + 3 * entry.output.len();
-        let most = CHECK_VALUES / per_row;
-        if args.count > most {
-            return Err(CliError::Usage(format!(
-                "--count {} is past the {most} rows {} may check at once ({per_row} values a row, {CHECK_VALUES} values in all)",
-                args.count, entry.name
-            )));
-        }
-    }
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
         Err(e) if args.require_gpu => return Err(CliError::NoAdapter(e.to_string())),
@@ -154,11 +139,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         let plan = args.plan(args.fragment_all || FRAGMENT_DEFAULT.contains(&entry.name))?;
         let report = match &device {
             Some(g) => g.check_entry(entry, &plan),
-            None => {
-                let batch = plan_inputs(entry.args, &plan).domain_and_edges();
-                let (reference, cpu) = refshade::measure::evaluate(entry, &batch);
-                Ok(cpu_report(entry, &batch, &reference, &cpu))
-            }
+            None => Ok(cpu_check(entry, &plan)),
         };
         match report {
             Ok(r) => reports.push(r),

@@ -6,9 +6,8 @@ use std::process::ExitCode;
 use crate::check::CheckArgs;
 use crate::CliError;
 
-/// The largest shader file read.
 #[cfg(feature = "gpu")]
-const MAX_SHADER_BYTES: u64 = 16 << 20;
+use refshade::limits::MAX_SHADER_BYTES;
 
 /// `--tolerance ULP[,ABS]`.
 #[cfg(feature = "gpu")]

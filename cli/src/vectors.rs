@@ -10,8 +10,7 @@ use serde_json::{json, Value};
 
 use crate::error::CliError;
 
-/// The most rows a file may hold (per function, before the edges and the hostile table).
-const MAX_COUNT: usize = 10_000_000;
+use refshade::limits::MAX_VECTOR_COUNT as MAX_COUNT;
 
 #[derive(clap::Args)]
 pub struct VectorsArgs {

@@ -819,28 +819,12 @@ fn eval_refuses_numbers_past_the_precision_and_indices_past_the_count() {
 }
 
 #[test]
-fn check_refuses_a_count_past_its_memory_bound_before_any_work() {
-    for (args, expected) in [
-        (
-            vec!["check", "--count", "1000000000000", "--only", "d_ggx"],
-            "past the 26843545 rows d_ggx may check at once",
-        ),
-        (
-            vec![
-                "check",
-                "--count",
-                "18446744073709551615",
-                "--only",
-                "d_ggx",
-            ],
-            "past the 26843545 rows",
-        ),
-        (
-            vec!["check", "--count", "4000000", "--only", "sh9_irradiance"],
-            "past the 3441480 rows sh9_irradiance",
-        ),
-    ] {
-        assert_quick_usage_error(&args, expected);
+fn check_refuses_a_count_past_its_maximum_before_any_work() {
+    for count in ["4294967297", "1000000000000", "18446744073709551615", "0"] {
+        assert_quick_usage_error(
+            &["check", "--count", count, "--only", "d_ggx"],
+            &format!("--count must be in 1 to 4294967296, got {count}"),
+        );
     }
 }
 

@@ -7,9 +7,7 @@ use std::path::Path;
 
 use super::{EnvError, Equirect};
 
-/// The pixel budget of [`load`]: 2²⁶ pixels (8192 × 8192, about 1 GB of decoded f32 RGB and
-/// the decoder's own buffers). [`load_with`] takes another.
-pub const DEFAULT_MAX_PIXELS: u64 = 1 << 26;
+pub use crate::limits::DEFAULT_MAX_PIXELS;
 
 /// The largest file a budget of `max_pixels` reads: an uncompressed four-channel f32 image
 /// of that many pixels, and a MiB of headers.

@@ -75,7 +75,7 @@ pub fn check_prefilter(
     levels: usize,
     method: PrefilterMethod,
 ) -> Result<(), EnvError> {
-    if levels == 0 || levels > 16 {
+    if levels == 0 || levels > crate::limits::PREFILTER_MAX_LEVELS {
         return Err(EnvError::Levels(levels));
     }
     if let PrefilterMethod::ImportanceSampled { samples } = method {

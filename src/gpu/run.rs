@@ -80,7 +80,7 @@ impl Gpu {
     }
 
     /// Every row of `batch` through the compute `pipeline`, chunk by chunk.
-    fn dispatch_rows(
+    pub(super) fn dispatch_rows(
         &self,
         pipeline: &wgpu::ComputePipeline,
         sig: &Signature,
@@ -218,13 +218,37 @@ impl Gpu {
         batch: &Batch,
     ) -> Result<Vec<f32>, GpuError> {
         self.check_batch(sig, batch)?;
+        let pipeline = self.fragment_pipeline(library, sig)?;
+        self.draw_rows(&pipeline, sig, batch)
+    }
+
+    /// The render pipeline of `sig`'s fragment wrapper over `library`.
+    pub(super) fn fragment_pipeline(
+        &self,
+        library: &str,
+        sig: &Signature,
+    ) -> Result<wgpu::RenderPipeline, GpuError> {
         let module = self.module(&sig.name, &fragment_wrapper(library, sig))?;
+        self.scoped(|| {
+            self.full_screen_pipeline(
+                &sig.name,
+                &module,
+                wgpu::TextureFormat::Rgba32Float,
+                None,
+                "refshade_harness_fs",
+            )
+        })
+        .map_err(|e| GpuError::shader(&sig.name, e))
+    }
+
+    /// Every row of `batch` through the fragment `pipeline`, chunk by chunk.
+    pub(super) fn draw_rows(
+        &self,
+        pipeline: &wgpu::RenderPipeline,
+        sig: &Signature,
+        batch: &Batch,
+    ) -> Result<Vec<f32>, GpuError> {
         let format = wgpu::TextureFormat::Rgba32Float;
-        let pipeline = self
-            .scoped(|| {
-                self.full_screen_pipeline(&sig.name, &module, format, None, "refshade_harness_fs")
-            })
-            .map_err(|e| GpuError::shader(&sig.name, e))?;
         let os = sig.output.len();
         let mut out = Vec::with_capacity(batch.len() * os);
         for first in (0..batch.len()).step_by(CHUNK_ROWS) {
@@ -244,7 +268,7 @@ impl Gpu {
                 FRAGMENT_WIDTH,
                 height,
                 16,
-                &[(&pipeline, groups.as_slice())],
+                &[(pipeline, groups.as_slice())],
             )?;
             for i in 0..rows {
                 out.extend_from_slice(&texels[i * 4..i * 4 + os]);

@@ -27,11 +27,7 @@ pub const DETECT_ORDER: usize = 3;
 /// The quadrature order of the report: three points per panel above the baker's.
 pub const AUDIT_ORDER: usize = 8;
 
-/// The largest side an audited table may have.
-pub const AUDIT_MAX_SIDE: usize = 4096;
-
-/// The smallest side an audited table may have: the search reads interior texels.
-pub const AUDIT_MIN_SIDE: usize = 8;
+pub use crate::limits::{AUDIT_MAX_SIDE, AUDIT_MIN_SIDE};
 
 /// Probe texels along each axis of the layout search.
 const PROBES: usize = 10;

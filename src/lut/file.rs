@@ -14,9 +14,7 @@ use super::DfgLut;
 /// The KTX2 formats, for [`ktx2_bytes`].
 pub use ktx2::Format as Ktx2Format;
 
-/// The largest file the readers read: a 4096² table of four f32 channels, and room for its
-/// headers.
-pub const MAX_LUT_FILE_BYTES: u64 = (AUDIT_MAX_SIDE * AUDIT_MAX_SIDE * 16) as u64 + (1 << 20);
+pub use crate::limits::MAX_LUT_FILE_BYTES;
 
 /// How a file holds its table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -37,8 +37,7 @@ pub enum LutMethod {
     },
 }
 
-/// The largest LUT side the baker accepts.
-pub const LUT_MAX_SIZE: usize = 4096;
+pub use crate::limits::LUT_MAX_SIZE;
 
 /// Why a LUT could not be baked.
 #[derive(Clone, Debug, PartialEq, Eq)]

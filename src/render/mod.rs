@@ -38,17 +38,11 @@ pub use trace::render_cpu;
 /// The built-in scenes, by `--scene` name.
 pub const SCENES: &[&str] = &["grid", "textured", "furnace"];
 
-/// The largest image side the renderer takes: 2048² RGBA f32 pixels are 64 MiB, half the
-/// storage-buffer binding that every wgpu adapter offers.
-pub const MAX_SIZE: usize = 2048;
+pub use crate::limits::RENDER_MAX_SIZE as MAX_SIZE;
 
-/// The most transparent objects a scene may hold: the GPU kernel collects a pixel's
-/// transparent hits into a list this long before it shades them.
-pub const MAX_TRANSPARENT: usize = 8;
+pub use crate::limits::MAX_TRANSPARENT;
 
-/// The largest environment cube face [`prepare_environment`] takes: level 0 becomes a
-/// 2048 × 1024 equirectangular image, 32 MiB of RGBA f32.
-pub const MAX_ENV_SIZE: usize = 512;
+pub use crate::limits::RENDER_MAX_ENV_SIZE as MAX_ENV_SIZE;
 
 /// Why a render could not be made.
 #[derive(Clone, Debug, PartialEq, Eq)]

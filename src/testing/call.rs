@@ -343,8 +343,7 @@ impl BrdfCall {
     }
 }
 
-/// The most reals a catalogue call may take (the widest function takes 30).
-pub const MAX_REALS: usize = 32;
+pub use crate::limits::MAX_REALS;
 
 /// A catalogue function as a BRDF closure `f(v, l) -> RGB` in the local frame: `call` names
 /// it and binds each argument (for example
