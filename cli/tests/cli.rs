@@ -818,6 +818,28 @@ fn eval_refuses_numbers_past_the_precision_and_indices_past_the_count() {
     }
 }
 
+#[cfg(unix)]
+#[path = "support/peak.rs"]
+mod peak;
+
+/// The rows stream through in chunks: ten times the rows, about the same peak memory.
+#[cfg(unix)]
+#[test]
+fn check_memory_does_not_grow_with_the_count() {
+    let at = |count: &str| {
+        let run = peak::run(&["check", "--only", "d_ggx", "--count", count, "--json"]);
+        assert_eq!(run.code, 0, "check --count {count}");
+        run.peak_mb
+    };
+    let (small, large) = (at("200000"), at("4000000"));
+    // 4·10⁶ rows held whole would be over 100 MB (inputs, reference, results, per-row
+    // errors); streamed, the peak moves by the noise of the allocator.
+    assert!(
+        large < small + 24.0,
+        "peak {small:.0} MB at 2·10⁵ rows, {large:.0} MB at 4·10⁶"
+    );
+}
+
 #[test]
 fn check_refuses_a_count_past_its_maximum_before_any_work() {
     for count in ["4294967297", "1000000000000", "18446744073709551615", "0"] {
