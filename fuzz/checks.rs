@@ -6,7 +6,7 @@
 use arbitrary::Unstructured;
 use refshade::catalogue::{Domain, Entry, Shape, CATALOGUE};
 use refshade::env::EnvFormat;
-use refshade::inputs::Batch;
+use refshade::inputs::{owed, Batch, Owed};
 use refshade::lut::file::{decode_table, LutFile};
 use refshade::measure::error_of;
 use refshade::wgsl::{self, Module};
@@ -169,7 +169,9 @@ pub fn catalogue_accuracy(data: &[u8]) {
         return;
     };
     let rounded: Vec<f64> = reals.iter().map(|&x| x as f32 as f64).collect();
-    if !inside || !rounded.iter().all(|v| v.is_finite()) {
+    // Rows ill-conditioned in f32 whatever the code (a direction whose squared length leaves
+    // f32's normal range) are owed a finite result, not accuracy: catalogue_eval checks that.
+    if !inside || owed(entry.args, &rounded) != Owed::Tolerance {
         return;
     }
     let narrow_in: Vec<f32> = rounded.iter().map(|&x| x as f32).collect();
@@ -182,8 +184,10 @@ pub fn catalogue_accuracy(data: &[u8]) {
     let tolerance = entry.tolerance;
     for (got, want) in narrow.iter().zip(&reference).take(entry.output.len()) {
         let (ulp, abs, _) = error_of(*got as f64, *want);
+        // Subnormal results and intermediates have fewer bits than the bound assumes: an
+        // error within the smallest normal f32 is admitted, as on the GPU.
         assert!(
-            tolerance.admits(ulp, abs),
+            tolerance.admits(ulp, abs) || abs <= f64::from(f32::MIN_POSITIVE),
             "{}: f32 {got} against f64 {want} ({ulp:.1} ULP, {abs:.1e}; bound {tolerance:?}) at {rounded:?} {uints:?}",
             entry.name
         );

@@ -83,7 +83,9 @@ fn k_ibl(roughness: f32) -> f32 {
 fn lambda_ggx(n_dot_x: f32, alpha: f32) -> f32 {
     let x = clamp(n_dot_x, REFSHADE_COSINE_FLOOR, 1.0);
     let a = saturate(alpha);
-    let t = a * a * ((1.0 - x) * (1.0 + x)) / (x * x);
+    // (alpha / x)^2 rather than alpha^2 / x^2: alpha^2 underflows below 1e-19, alpha / x does not.
+    let r = a / x;
+    let t = r * r * ((1.0 - x) * (1.0 + x));
     return t / (2.0 * (1.0 + sqrt(1.0 + t)));
 }
 

@@ -141,7 +141,9 @@ catalogue! {
     pub fn lambda_ggx<T: Real>(#[Cosine] n_dot_x: T, #[Alpha] alpha: Alpha<T>) -> T {
         let x = n_dot_x.clamp_to(T::lit(COSINE_FLOOR), T::ONE);
         let a = alpha.0.saturate();
-        let t = a * a * ((T::ONE - x) * (T::ONE + x)) / (x * x);
+        // (α / x)² rather than α² / x²: α² underflows f32 for α below 1e-19, α / x does not.
+        let r = a / x;
+        let t = r * r * ((T::ONE - x) * (T::ONE + x));
         t / (T::lit(2.0) * (T::ONE + (T::ONE + t).sqrt()))
     }
 

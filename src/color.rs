@@ -31,7 +31,7 @@ catalogue! {
             source = "display gamma 2.2", tolerance = Tolerance::ulp(16.0), gpu_tolerance = Tolerance::ulp(48.0))]
     #[inline]
     pub fn gamma_to_linear<T: Real>(#[Display] c: T) -> T {
-        c.saturate().powf(T::lit(DISPLAY_GAMMA))
+        c.saturate().powf_lit(DISPLAY_GAMMA)
     }
 
     /// Gamma encode, c^(1/2.2), the inverse of [`gamma_to_linear`].
@@ -39,7 +39,7 @@ catalogue! {
             source = "display gamma 2.2", tolerance = Tolerance::ulp(4.0), gpu_tolerance = Tolerance::ulp(16.0))]
     #[inline]
     pub fn linear_to_gamma<T: Real>(#[Display] c: T) -> T {
-        c.saturate().powf(T::lit(1.0 / DISPLAY_GAMMA))
+        c.saturate().powf_lit(1.0 / DISPLAY_GAMMA)
     }
 
     /// The exact sRGB decode of IEC 61966-2-1: c / 12.92 up to 0.04045, else ((c + 0.055) / 1.055)^2.4.
@@ -51,7 +51,7 @@ catalogue! {
         if c <= T::lit(0.04045) {
             c / T::lit(12.92)
         } else {
-            ((c + T::lit(0.055)) / T::lit(1.055)).powf(T::lit(2.4))
+            ((c + T::lit(0.055)) / T::lit(1.055)).powf_lit(2.4)
         }
     }
 
@@ -64,7 +64,7 @@ catalogue! {
         if c <= T::lit(0.0031308) {
             c * T::lit(12.92)
         } else {
-            T::lit(1.055) * c.powf(T::lit(1.0 / 2.4)) - T::lit(0.055)
+            T::lit(1.055) * c.powf_lit(1.0 / 2.4) - T::lit(0.055)
         }
     }
 

@@ -446,8 +446,9 @@ pub enum Owed {
     Tolerance,
     /// A finite result (where the reference is finite), of any accuracy: the row is
     /// ill-conditioned in `f32` whatever the code. A vector argument whose squared length
-    /// passes `f32::MAX` (components past about 1.8e19), which the `f64` reference normalises
-    /// and no `f32` code can; or a point of the unit square past its measured range
+    /// passes `f32::MAX` (components past about 1.8e19) or falls below the smallest normal
+    /// `f32` without being 0 (a length under about 1.1e-19), which the `f64` reference
+    /// normalises and no `f32` code can; or a point of the unit square past its measured range
     /// (ξ ≥ 0.999, clamped to 1), where GGX's visible-normal half vector is the direction of
     /// a vanishing vector.
     Finite,
@@ -468,7 +469,9 @@ pub fn owed(args: &[Arg], reals: &[f64]) -> Owed {
         let squared: f64 = v.iter().map(|x| x * x).sum();
         let past_unit_square =
             a.domain == Domain::UnitInterval && v.iter().any(|x| *x > a.domain.range().1);
-        if (v.len() > 1 && squared > f64::from(f32::MAX)) || past_unit_square {
+        let squared_leaves_f32 = squared > f64::from(f32::MAX)
+            || (squared > 0.0 && squared < f64::from(f32::MIN_POSITIVE));
+        if (v.len() > 1 && squared_leaves_f32) || past_unit_square {
             return Owed::Finite;
         }
     }

@@ -55,6 +55,21 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// `self` raised to `e`; NaN for a negative base with a non-integer exponent.
     fn powf(self, e: Self) -> Self;
+
+    /// `self` raised to the literal exponent `e`, as if `e` were exact: x^e = x^hi · x^lo,
+    /// hi being `e` rounded to this precision and lo what the rounding lost. Rounding 1/2.2 to
+    /// `f32` alone moves x^(1/2.2) by 19 ULP at x = 1e-37 (the error grows with |ln x|); the
+    /// second power, within an ULP of 1, makes that up. In `f64`, lo is 0 and x^0 = 1: the
+    /// result is x^hi, bit for bit.
+    /// At 0 the second power is taken of the smallest normal `f32` instead (lo may be
+    /// negative, and 0^lo infinite), which keeps 0^e = 0.
+    #[inline]
+    fn powf_lit(self, e: f64) -> Self {
+        let hi = Self::lit(e);
+        let lo = Self::lit(e - hi.to_f64());
+        let tail = self.max(Self::lit(f32::MIN_POSITIVE as f64)).powf(lo);
+        self.powf(hi) * tail
+    }
     /// Sine of an angle in radians.
     fn sin(self) -> Self;
     /// Cosine of an angle in radians.
