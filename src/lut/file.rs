@@ -8,8 +8,9 @@
 use std::io::{Cursor, Read};
 use std::path::Path;
 
-use super::audit::{AuditError, Table, AUDIT_MAX_SIDE};
+use super::layout::{AuditError, Table};
 use super::DfgLut;
+use crate::limits::AUDIT_MAX_SIDE;
 
 /// The KTX2 formats, for [`ktx2_bytes`].
 pub use ktx2::Format as Ktx2Format;

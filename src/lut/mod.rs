@@ -15,6 +15,7 @@ use crate::real::Roughness;
 pub mod audit;
 #[cfg(feature = "io")]
 pub mod file;
+mod layout;
 mod quadrature;
 pub use quadrature::{dfg_quadrature, dfg_quadrature_nodes, LUT_QUADRATURE_ORDER};
 
