@@ -110,6 +110,9 @@ fn refshade_prefilter(@builtin(global_invocation_id) id: vec3<u32>) {
             if mu < -max(radius, spread) {
                 continue;
             }
+            // The CPU compares this squared with chord² = 2 − 2μ, which costs it no square
+            // root; in f32 that difference cancels for small chords, so the chord is the
+            // length of n − l here.
             if cell.x > 0u && radius > REFINE * max(chord, width) && depth + 4u <= STACK {
                 for (var c = 0u; c < 4u; c++) {
                     stack[depth] = vec4(cell.x - 1u, face, 2u * cell.z + (c & 1u), 2u * cell.w + (c >> 1u));
