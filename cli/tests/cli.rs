@@ -818,6 +818,90 @@ fn eval_refuses_numbers_past_the_precision_and_indices_past_the_count() {
     }
 }
 
+/// The reproductions of unbounded samples and non-finite or non-unit results, through
+/// the binary: each exits 2 at once or gives what the documentation promises.
+#[test]
+fn hostile_magnitudes_give_finite_unit_and_capped_results() {
+    assert_quick_usage_error(
+        &[
+            "prefilter",
+            "--samples",
+            "4294967295",
+            "--method",
+            "importance-sampled",
+        ],
+        "samples must be in [1, 16777216], got 4294967295",
+    );
+    let numbers = |args: &[&str]| -> Vec<f64> {
+        let out = refshade(args);
+        assert!(out.status.success(), "{args:?}");
+        String::from_utf8(out.stdout)
+            .unwrap()
+            .split_whitespace()
+            .map(|w| w.parse().unwrap())
+            .collect()
+    };
+    // Burley's albedo is saturated: 3e38 (and 1e308 in f64) is white, not infinity.
+    for args in [
+        vec![
+            "eval",
+            "diffuse_burley",
+            "3e38,3e38,3e38",
+            "0",
+            "0",
+            "1",
+            "1",
+        ],
+        vec![
+            "eval",
+            "diffuse_burley",
+            "1e308,0.5,0.5",
+            "0",
+            "0",
+            "1",
+            "1",
+            "--f64",
+        ],
+    ] {
+        let v = numbers(&args);
+        assert!(
+            v.iter().all(|x| x.is_finite() && *x > 0.0 && *x < 2.0),
+            "{args:?}: {v:?}"
+        );
+    }
+    // A normal far from unit length still perturbs to a unit vector.
+    let n = numbers(&[
+        "eval",
+        "perturb_normal",
+        "1e20,0,0",
+        "1,0,0",
+        "0,1,0",
+        "1,0",
+        "0,1",
+        "0.5,0.5,1",
+    ]);
+    let length = n.iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!((length - 1.0).abs() < 1e-6, "{n:?}");
+    // Radiance past the cap: the nine coefficients are scaled together, so the irradiance
+    // stays positive (it was −2.59e17 when each was clamped on its own).
+    let out = refshade(&[
+        "prefilter",
+        "--env",
+        "uniform:1e34,1e34,1e34",
+        "--size",
+        "8",
+        "--levels",
+        "1",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for up in json["diffuse_up"].as_array().unwrap() {
+        let up = up.as_f64().unwrap();
+        assert!(up > 1e17 && up <= 1e18, "diffuse_up {up}");
+    }
+}
+
 #[cfg(unix)]
 #[path = "support/peak.rs"]
 mod peak;
