@@ -6,7 +6,7 @@
 use arbitrary::Unstructured;
 use refshade::catalogue::{Domain, Entry, Shape, CATALOGUE};
 use refshade::env::EnvFormat;
-use refshade::inputs::{owed, Batch, Owed};
+use refshade::inputs::{owed, Batch, Owed, SplitMix64};
 use refshade::lut::file::{decode_table, LutFile};
 use refshade::measure::error_of;
 use refshade::wgsl::{self, Module};
@@ -182,6 +182,9 @@ pub fn catalogue_accuracy(data: &[u8]) {
         .eval_slices::<f64>(&rounded, &uints)
         .expect("the slots match");
     let tolerance = entry.tolerance;
+    if ill_conditioned(entry, &rounded, &uints, &reference) {
+        return;
+    }
     for (got, want) in narrow.iter().zip(&reference).take(entry.output.len()) {
         let (ulp, abs, _) = error_of(*got as f64, *want);
         // Subnormal results and intermediates have fewer bits than the bound assumes: an
@@ -192,6 +195,39 @@ pub fn catalogue_accuracy(data: &[u8]) {
             entry.name
         );
     }
+}
+
+/// Whether the `f64` function itself moves by more than its bound when its inputs move by
+/// four `f32` roundings (each real scaled by 1 ± 2⁻²², in sixteen sign patterns), about what
+/// the roundings of a few operations inside any `f32` code amount to: there no `f32` code
+/// can meet the bound (its forward error is the condition times those roundings), so the
+/// row is owed a finite result, which catalogue_eval checks, not accuracy. A nearly singular
+/// texture-coordinate frame in perturb_normal, or nearly parallel position derivatives,
+/// make such rows.
+fn ill_conditioned(entry: &Entry, reals: &[f64], uints: &[u32], reference: &[f64]) -> bool {
+    let n = entry.output.len();
+    (0u64..16).any(|pattern| {
+        // A seeded random sign per input and pattern.
+        let mut signs = SplitMix64::new(pattern);
+        let moved: Vec<f64> = reals
+            .iter()
+            .map(|x| {
+                let sign = if signs.next_u64() >> 63 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                x * (1.0 + sign * 2.0 * f64::from(f32::EPSILON))
+            })
+            .collect();
+        let shifted = entry
+            .eval_slices::<f64>(&moved, uints)
+            .expect("the slots match");
+        shifted[..n].iter().zip(&reference[..n]).any(|(a, b)| {
+            let (ulp, abs, _) = error_of(*a, *b);
+            !entry.tolerance.admits(ulp, abs)
+        })
+    })
 }
 
 /// Whether naga parses and validates `source`; the error otherwise.
