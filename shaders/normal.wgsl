@@ -11,13 +11,18 @@ fn refshade_normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     return select(fallback, v / sqrt(len2), len2 > 0.0 && len2 < 3.0e38);
 }
 
+// The largest magnitude among v's components.
+fn refshade_largest_abs(v: vec3<f32>) -> f32 {
+    return max(abs(v.x), max(abs(v.y), abs(v.z)));
+}
+
 // v at unit length: v itself where it is unit within 1e-6 or zero or not finite, else
 // scaled by its largest component first so that no square overflows, then normalised.
 fn refshade_unit_or_self(v: vec3<f32>) -> vec3<f32> {
     if abs(dot(v, v) - 1.0) <= 1e-6 {
         return v;
     }
-    let largest = max(abs(v.x), max(abs(v.y), abs(v.z)));
+    let largest = refshade_largest_abs(v);
     if !(largest > 0.0 && largest < 3.4028234e38) {
         return v;
     }
@@ -29,14 +34,25 @@ fn refshade_unit_or_self(v: vec3<f32>) -> vec3<f32> {
 // [Schuler 2013]: T = (dp_dy x n) duv_dx.x + (n x dp_dx) duv_dy.x, B likewise with .y, both
 // scaled by 1 / sqrt(max(|T|^2, |B|^2)). A degenerate UV mapping returns n.
 fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2<f32>, duv_dy: vec2<f32>, texel: vec3<f32>, green: u32) -> vec3<f32> {
-    let det = duv_dx.x * duv_dy.y - duv_dx.y * duv_dy.x;
+    // Each derivative pair scaled to a largest component of 1 (the frame is the same), so
+    // that no product of small derivatives underflows.
+    let dp_scale = max(refshade_largest_abs(dp_dx), refshade_largest_abs(dp_dy));
+    let uv_scale = max(max(abs(duv_dx.x), abs(duv_dx.y)), max(abs(duv_dy.x), abs(duv_dy.y)));
+    if !(dp_scale > 0.0 && dp_scale < 3.4028234e38 && uv_scale > 0.0 && uv_scale < 3.4028234e38) {
+        return refshade_unit_or_self(n);
+    }
+    let px = dp_dx / dp_scale;
+    let py = dp_dy / dp_scale;
+    let ux = duv_dx / uv_scale;
+    let uy = duv_dy / uv_scale;
+    let det = ux.x * uy.y - ux.y * uy.x;
     if !(abs(det) > 0.0) {
         return refshade_unit_or_self(n);
     }
-    let dp_dy_perp = cross(dp_dy, n);
-    let dp_dx_perp = cross(n, dp_dx);
-    let t = dp_dy_perp * duv_dx.x + dp_dx_perp * duv_dy.x;
-    let b = dp_dy_perp * duv_dx.y + dp_dx_perp * duv_dy.y;
+    let dp_dy_perp = cross(py, n);
+    let dp_dx_perp = cross(n, px);
+    let t = dp_dy_perp * ux.x + dp_dx_perp * uy.x;
+    let b = dp_dy_perp * ux.y + dp_dx_perp * uy.y;
     let scale2 = max(dot(t, t), dot(b, b));
     if !(scale2 > 0.0 && scale2 < 3.0e38) {
         return refshade_unit_or_self(n);
@@ -50,7 +66,13 @@ fn perturb_normal(n: vec3<f32>, dp_dx: vec3<f32>, dp_dy: vec3<f32>, duv_dx: vec2
 // normalize(t m.x + w (n × t) m.y + n m.z), t = normalize(tangent − n (n·tangent)), m = 2 texel − 1  [glTF 2.0 tangent space; Mikkelsen 2008]
 // made orthogonal to n, the bitangent w (n x t).
 fn perturb_normal_tangent(n: vec3<f32>, tangent: vec3<f32>, w: f32, texel: vec3<f32>, green: u32) -> vec3<f32> {
-    let t0 = tangent - n * dot(n, tangent);
+    // The tangent brought to a largest component of 1, so that a short tangent nearly along
+    // n keeps its residual.
+    let scale = refshade_largest_abs(tangent);
+    if !(scale > 0.0 && scale < 3.4028234e38) {
+        return refshade_unit_or_self(n);
+    }
+    let t0 = tangent / scale - n * dot(n, tangent / scale);
     let len2 = dot(t0, t0);
     if !(len2 > 0.0 && len2 < 3.0e38) {
         return refshade_unit_or_self(n);

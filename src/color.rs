@@ -51,7 +51,7 @@ catalogue! {
         if c <= T::lit(0.04045) {
             c / T::lit(12.92)
         } else {
-            ((c + T::lit(0.055)) / T::lit(1.055)).powf_lit(2.4)
+            ((c + T::lit(0.055)) / T::lit(1.055)).powf(T::lit(2.4))
         }
     }
 
@@ -64,7 +64,7 @@ catalogue! {
         if c <= T::lit(0.0031308) {
             c * T::lit(12.92)
         } else {
-            T::lit(1.055) * c.powf_lit(1.0 / 2.4) - T::lit(0.055)
+            T::lit(1.055) * c.powf(T::lit(1.0 / 2.4)) - T::lit(0.055)
         }
     }
 

@@ -18,6 +18,17 @@ choice! {
 }
 
 #[inline]
+fn abs<T: Real>(x: T) -> T {
+    x.max(-x)
+}
+
+/// The largest magnitude among `v`'s components.
+#[inline]
+fn largest<T: Real>(v: T::Vec3) -> T {
+    abs(v.x()).max(abs(v.y())).max(abs(v.z()))
+}
+
+#[inline]
 fn positive_finite<T: Real>(x: T) -> bool {
     x > T::ZERO && x.is_finite()
 }
@@ -48,11 +59,7 @@ fn unit_or_self<T: Real>(v: T::Vec3) -> T::Vec3 {
     if off.max(-off) <= T::lit(1e-6) {
         return v;
     }
-    let largest = v
-        .x()
-        .max(-v.x())
-        .max(v.y().max(-v.y()))
-        .max(v.z().max(-v.z()));
+    let largest = largest::<T>(v);
     if positive_finite(largest) {
         (v / largest).normalize_or(v)
     } else {
@@ -84,6 +91,20 @@ catalogue! {
         #[Reflectance] texel: T::Vec3,
         #[choice] green: GreenConvention,
     ) -> T::Vec3 {
+        // The frame is the same when both position derivatives, or both UV derivatives, are
+        // scaled by one factor (it is normalised by a common factor, and only the sign of the
+        // determinant matters): each pair is brought to a largest component of 1 first, so
+        // that no f32 product of small derivatives underflows.
+        let (dp_scale, uv_scale) = (
+            largest::<T>(dp_dx).max(largest::<T>(dp_dy)),
+            abs(duv_dx.x()).max(abs(duv_dx.y())).max(abs(duv_dy.x()).max(abs(duv_dy.y()))),
+        );
+        if !positive_finite(dp_scale) || !positive_finite(uv_scale) {
+            return unit_or_self::<T>(n);
+        }
+        let (dp_dx, dp_dy) = (dp_dx / dp_scale, dp_dy / dp_scale);
+        let shrink = |v: T::Vec2| T::Vec2::new(v.x() / uv_scale, v.y() / uv_scale);
+        let (duv_dx, duv_dy) = (shrink(duv_dx), shrink(duv_dy));
         let det = duv_dx.x() * duv_dy.y() - duv_dx.y() * duv_dy.x();
         if !positive_finite(det.max(-det)) {
             return unit_or_self::<T>(n);
@@ -119,6 +140,13 @@ catalogue! {
         #[Reflectance] texel: T::Vec3,
         #[choice] green: GreenConvention,
     ) -> T::Vec3 {
+        // The tangent's length does not matter: brought to a largest component of 1 first,
+        // a short tangent nearly along n keeps the f32 residual that Gram-Schmidt needs.
+        let scale = largest::<T>(tangent);
+        if !positive_finite(scale) {
+            return unit_or_self::<T>(n);
+        }
+        let tangent = tangent / scale;
         let t = tangent - n * n.dot(tangent);
         let len2 = t.dot(t);
         if !positive_finite(len2) {

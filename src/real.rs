@@ -62,7 +62,8 @@ pub trait Real:
     /// second power, within an ULP of 1, makes that up. In `f64`, lo is 0 and x^0 = 1: the
     /// result is x^hi, bit for bit.
     /// At 0 the second power is taken of the smallest normal `f32` instead (lo may be
-    /// negative, and 0^lo infinite), which keeps 0^e = 0.
+    /// negative, and 0^lo infinite), which keeps 0^e = 0. The product costs up to about an
+    /// ULP where x is near 1, so it pays only where ln x can be large.
     #[inline]
     fn powf_lit(self, e: f64) -> Self {
         let hi = Self::lit(e);

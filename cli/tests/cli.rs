@@ -906,7 +906,7 @@ fn hostile_magnitudes_give_finite_unit_and_capped_results() {
 #[path = "support/peak.rs"]
 mod peak;
 
-/// The rows stream through in chunks: ten times the rows, about the same peak memory.
+/// The rows stream through in chunks: a hundred times the rows, about the same peak memory.
 #[cfg(unix)]
 #[test]
 fn check_memory_does_not_grow_with_the_count() {
@@ -915,12 +915,13 @@ fn check_memory_does_not_grow_with_the_count() {
         assert_eq!(run.code, 0, "check --count {count}");
         run.peak_mb
     };
-    let (small, large) = (at("200000"), at("4000000"));
-    // 4·10⁶ rows held whole would be over 100 MB (inputs, reference, results, per-row
-    // errors); streamed, the peak moves by the noise of the allocator.
+    let (small, large) = (at("100000"), at("10000000"));
+    // 10⁷ rows held whole would be over 300 MB more (inputs, reference, results, per-row
+    // errors); streamed, the peak moves by the allocator's noise (up to about 30 MB under a
+    // loaded machine, where more chunks meet more threads' arenas).
     assert!(
-        large < small + 24.0,
-        "peak {small:.0} MB at 2·10⁵ rows, {large:.0} MB at 4·10⁶"
+        large < small + 64.0,
+        "peak {small:.0} MB at 10⁵ rows, {large:.0} MB at 10⁷"
     );
 }
 
