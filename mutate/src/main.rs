@@ -446,8 +446,30 @@ fn main() -> ExitCode {
 
 #[cfg(test)]
 mod tests {
-    use super::share_of_bound;
+    use super::{classified, mutants, share_of_bound};
     use refshade::catalogue::Tolerance;
+    use refshade::wgsl::Module;
+
+    /// Survivors are named by line and column: a line added above one moves its mutant, and
+    /// the entry would name a place where no mutant is (or another one).
+    #[test]
+    fn every_classified_survivor_names_a_mutant_of_the_current_shaders() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/classified.txt");
+        let ids: std::collections::BTreeSet<String> = Module::ALL
+            .iter()
+            .flat_map(|m| mutants(m.name(), m.source()))
+            .map(|m| m.id)
+            .collect();
+        let stale: Vec<String> = classified(path)
+            .unwrap()
+            .into_keys()
+            .filter(|id| !ids.contains(id))
+            .collect();
+        assert!(
+            stale.is_empty(),
+            "classified.txt names no mutant at {stale:?}"
+        );
+    }
 
     #[test]
     fn a_move_is_a_share_of_the_original_bound() {
