@@ -112,9 +112,57 @@ fn khr_pbr_neutral(rgb: vec3<f32>) -> vec3<f32> {
     return shifted * (new_peak / peak * g) + vec3<f32>(new_peak * (t / (t + 1.0)));
 }
 
+// AgX up to its sigmoid: the inset (rows), a log2 encoding of [-12.47393, 4.026069] EV
+// clamped to [0, 1], and Wrensch's sixth-degree contrast curve, re-expanded exactly in
+// powers of u = t - 1/2 (its monomials in t cancel 95-fold near t = 1), by Horner's rule.
+// The log's argument is floored at 1e-10, far below the encoding's floor.
+fn refshade_agx_sigmoid(rgb: vec3<f32>) -> vec3<f32> {
+    let c = clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));
+    let v = vec3<f32>(
+        dot(vec3<f32>(0.842479062253094, 0.0784335999999992, 0.0792237451477643), c),
+        dot(vec3<f32>(0.0423282422610123, 0.878468636469772, 0.0791661274605434), c),
+        dot(vec3<f32>(0.0423756549057051, 0.0784336, 0.879142973793104), c),
+    );
+    let ev = log2(max(v, vec3<f32>(1e-10)));
+    let u = saturate((ev - (-12.47393)) / (4.026069 - (-12.47393))) - 0.5;
+    var s = vec3<f32>(15.5);
+    s = s * u + 6.36;
+    s = s * u - 10.265;
+    s = s * u - 4.548;
+    s = s * u + 2.42405;
+    s = s * u + 1.7404;
+    return s * u + 0.2914925;
+}
+
+// AgX's way out: the outset (rows), then the display exponent 2.2 back to linear, saturated.
+fn refshade_agx_eotf(v: vec3<f32>) -> vec3<f32> {
+    let out = vec3<f32>(
+        dot(vec3<f32>(1.19687900512017, -0.0980208811401368, -0.0990297440797205), v),
+        dot(vec3<f32>(-0.0528968517574562, 1.15190312990417, -0.0989611768448433), v),
+        dot(vec3<f32>(-0.0529716355144438, -0.0980434501171241, 1.15107367264116), v),
+    );
+    return saturate(pow(max(out, vec3<f32>(0.0)), vec3<f32>(2.2)));
+}
+
+// AgX picture formation (Sobotka), Wrensch's real-time fit, back to linear light.
+// saturate(max(M_out · s((log2(M_in · rgb) − ev_min) / (ev_max − ev_min)), 0)^2.2), s = Wrensch's sixth-degree sigmoid, ev ∈ [−12.47393, 4.026069]  [Sobotka 2023 (AgX); Wrensch 2023, Minimal AgX implementation]
+fn agx(rgb: vec3<f32>) -> vec3<f32> {
+    return refshade_agx_eotf(refshade_agx_sigmoid(rgb));
+}
+
+// AgX with the punchy look: power 1.35, then saturation 1.4 about the luma before the power.
+// agx with v → l + 1.4 (max(v, 0)^1.35 − l), l = (0.2126, 0.7152, 0.0722) · v, between sigmoid and outset  [Sobotka 2023 (AgX); Wrensch 2023, Minimal AgX implementation (punchy look)]
+fn agx_punchy(rgb: vec3<f32>) -> vec3<f32> {
+    let v = refshade_agx_sigmoid(rgb);
+    let luma = dot(v, vec3<f32>(0.2126, 0.7152, 0.0722));
+    let graded = pow(max(v, vec3<f32>(0.0)), vec3<f32>(1.35));
+    return refshade_agx_eotf(vec3<f32>(luma) + (graded - vec3<f32>(luma)) * 1.4);
+}
+
 // One entry for every operator, by code: 0 uncharted2, 1 aces-narkowicz, 2 aces-hill,
-// uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | clamp(rgb, 0, 1e18), by tonemapper  [Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024]
-// 3 reinhard, 4 khr-pbr-neutral, otherwise none (clamp to, NaN to 0: HDR output).
+// uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | agx | agx_punchy | clamp(rgb, 0, 1e18), by tonemapper  [Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024; Sobotka 2023]
+// 3 reinhard, 4 khr-pbr-neutral, 5 agx, 6 agx-punchy, otherwise none (clamp to, NaN to 0:
+// HDR output).
 fn tonemap(rgb: vec3<f32>, tonemapper: u32) -> vec3<f32> {
     switch tonemapper {
         case 0u: {
@@ -131,6 +179,12 @@ fn tonemap(rgb: vec3<f32>, tonemapper: u32) -> vec3<f32> {
         }
         case 4u: {
             return khr_pbr_neutral(rgb);
+        }
+        case 5u: {
+            return agx(rgb);
+        }
+        case 6u: {
+            return agx_punchy(rgb);
         }
         default: {
             return clamp(rgb, vec3<f32>(0.0), vec3<f32>(REFSHADE_HDR_CAP));

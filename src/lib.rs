@@ -7,6 +7,7 @@ pub mod catalogue;
 pub mod choice;
 pub mod color;
 pub mod env;
+pub mod fresnel;
 #[cfg(feature = "gpu")]
 pub mod gpu;
 pub mod ibl;

@@ -71,6 +71,8 @@ pub trait Real:
         let tail = self.max(Self::lit(f32::MIN_POSITIVE as f64)).powf(lo);
         self.powf(hi) * tail
     }
+    /// The base-2 logarithm; −∞ at 0, NaN for negative input.
+    fn log2(self) -> Self;
     /// Sine of an angle in radians.
     fn sin(self) -> Self;
     /// Cosine of an angle in radians.
@@ -217,6 +219,10 @@ macro_rules! impl_real {
             #[inline]
             fn powf(self, e: Self) -> Self {
                 $t::powf(self, e)
+            }
+            #[inline]
+            fn log2(self) -> Self {
+                $t::log2(self)
             }
             #[inline]
             fn sin(self) -> Self {

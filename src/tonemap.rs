@@ -51,6 +51,10 @@ choice! {
         Reinhard = "reinhard",
         /// [`khr_pbr_neutral`], Khronos PBR Neutral 2024.
         KhrPbrNeutral = "khr-pbr-neutral",
+        /// [`agx`], Sobotka's AgX in Wrensch's fit.
+        Agx = "agx",
+        /// [`agx_punchy`], AgX with its "punchy" look.
+        AgxPunchy = "agx-punchy",
         /// None: linear radiance, clamped to `[0, HDR_CAP]`.
         Identity = "none",
     }
@@ -202,11 +206,105 @@ catalogue! {
         c * (new_peak / peak * g) + T::Vec3::splat(new_peak * (t / (t + T::ONE)))
     }
 
+    /// AgX's inset: linear sRGB drawn in towards white, so that a bright saturated colour
+    /// passes through white as on film rather than clipping to a primary [Sobotka 2023, as
+    /// fitted by Wrensch 2023].
+    const AGX_INSET_ROWS: [[f64; 3]; 3] = [
+        [0.842479062253094, 0.0784335999999992, 0.0792237451477643],
+        [0.0423282422610123, 0.878468636469772, 0.0791661274605434],
+        [0.0423756549057051, 0.0784336, 0.879142973793104],
+    ];
+
+    /// AgX's outset, the inverse of the inset [Wrensch 2023].
+    const AGX_OUTSET_ROWS: [[f64; 3]; 3] = [
+        [1.19687900512017, -0.0980208811401368, -0.0990297440797205],
+        [-0.0528968517574562, 1.15190312990417, -0.0989611768448433],
+        [-0.0529716355144438, -0.0980434501171241, 1.15107367264116],
+    ];
+
+    /// The exposures AgX's log encoding spans, log2 of 0.18 less 10 stops and plus 6.5 stops.
+    pub const AGX_MIN_EV: f64 = -12.47393;
+    /// The top of AgX's log encoding.
+    pub const AGX_MAX_EV: f64 = 4.026069;
+
+    /// Wrensch's sixth-degree fit of AgX's default contrast sigmoid,
+    /// 15.5 t⁶ − 40.14 t⁵ + 31.96 t⁴ − 6.868 t³ + 0.4298 t² + 0.1191 t − 0.00232, re-expanded
+    /// exactly in powers of u = t − 1/2, from u⁶ down to 1. In monomials of t the terms reach
+    /// 95 times the result near t = 1 and their `f32` roundings with them (6e-6 after the
+    /// outset); about t = 1/2 they sum to at most 3.4.
+    const AGX_SIGMOID_ABOUT_HALF: [f64; 7] =
+        [15.5, 6.36, -10.265, -4.548, 2.42405, 1.7404, 0.2914925];
+
+    /// The display exponent that brings AgX's display-referred output back to linear light,
+    /// so that the render target's transfer encodes it as every other tone mapper's.
+    const AGX_DISPLAY_GAMMA: f64 = 2.2;
+
+    /// AgX up to its sigmoid: inset, log2 encoding over `[AGX_MIN_EV, AGX_MAX_EV]` clamped to
+    /// `[0, 1]`, and the contrast curve. The log's argument is floored at 1e-10 (−33 EV, far
+    /// below the encoding's floor), where log2 of 0 would be −∞.
+    #[inline]
+    fn agx_sigmoid<T: Real>(rgb: T::Vec3) -> T::Vec3 {
+        let v = mat3_rows::<T>(AGX_INSET_ROWS, rgb.map(hdr_input));
+        let span = T::lit(AGX_MAX_EV - AGX_MIN_EV);
+        v.map(|x| {
+            let ev = x.max(T::lit(1e-10)).log2();
+            let u = ((ev - T::lit(AGX_MIN_EV)) / span).saturate() - T::lit(0.5);
+            let [first, rest @ ..] = AGX_SIGMOID_ABOUT_HALF;
+            rest.iter().fold(T::lit(first), |acc, c| acc * u + T::lit(*c))
+        })
+    }
+
+    /// AgX's way out: outset, then the display exponent 2.2 (of the non-negative part),
+    /// saturated to `[0, 1]`.
+    #[inline]
+    fn agx_eotf<T: Real>(v: T::Vec3) -> T::Vec3 {
+        mat3_rows::<T>(AGX_OUTSET_ROWS, v)
+            .map(|x| x.max(T::ZERO).powf(T::lit(AGX_DISPLAY_GAMMA)).saturate())
+    }
+
+    /// Troy Sobotka's AgX picture formation in Benjamin Wrensch's real-time fit, as three.js
+    /// and Bevy ship it: the inset, a log2 encoding of 16.5 stops around mid grey, a sigmoid,
+    /// the outset, and the display exponent 2.2 back to linear. Its output lies in `[0, 1]`
+    /// (white reaches 0.997), and rises along every grey ramp. Under exposure a channel can
+    /// fall by up to 0.003 at the top: the outset lifts a bright colour's channel past 1,
+    /// where it is clipped, and it settles to white's 0.997 as the others catch up (pure
+    /// blue at 105 gives (0.935, 0.935, 1), at 254 (0.997, 0.997, 0.997)).
+    ///
+    /// The bound is absolute where the display exponent lifts the roundings of the log, the
+    /// sigmoid and the outset, all of order 1e-7 on values of order 1: 7.6e-7 measured on
+    /// the CPU and 9.3e-7 on lavapipe, over 10⁶ rows to 64.
+    #[entry(formula = "saturate(max(M_out · s((log2(M_in · rgb) − ev_min) / (ev_max − ev_min)), 0)^2.2), s = Wrensch's sixth-degree sigmoid, ev ∈ [−12.47393, 4.026069]",
+            source = "Sobotka 2023 (AgX); Wrensch 2023, Minimal AgX implementation", tolerance = Tolerance::new(16.0, 1.5e-6))]
+    #[inline]
+    pub fn agx<T: Real>(#[Radiance] rgb: T::Vec3) -> T::Vec3 {
+        agx_eotf::<T>(agx_sigmoid::<T>(rgb))
+    }
+
+    /// Rec. 709 luma weights, which AgX's looks saturate around.
+    const REC709_LUMA: [f64; 3] = [0.2126, 0.7152, 0.0722];
+
+    /// AgX's "punchy" look between its sigmoid and outset: an ASC CDL power of 1.35 (slope 1,
+    /// offset 0) on the non-negative part, then saturation 1.4 about the luma it had before
+    /// the power [Wrensch 2023, after Blender's AgX looks]. The saturation's l + 1.4 (g − l)
+    /// and the power near 0 add to [`agx`]'s error: 1.3e-6 absolute measured on the CPU,
+    /// 1.7e-6 (34 ULP past it) on lavapipe.
+    #[entry(formula = "agx with v → l + 1.4 (max(v, 0)^1.35 − l), l = (0.2126, 0.7152, 0.0722) · v, between sigmoid and outset",
+            source = "Sobotka 2023 (AgX); Wrensch 2023, Minimal AgX implementation (punchy look)", tolerance = Tolerance::new(48.0, 2.5e-6))]
+    #[inline]
+    pub fn agx_punchy<T: Real>(#[Radiance] rgb: T::Vec3) -> T::Vec3 {
+        let v = agx_sigmoid::<T>(rgb);
+        let [r, g, b] = REC709_LUMA;
+        let luma = v.dot(T::Vec3::new(T::lit(r), T::lit(g), T::lit(b)));
+        let graded = v.map(|x| x.max(T::ZERO).powf(T::lit(1.35)));
+        agx_eotf::<T>(T::Vec3::splat(luma) + (graded - T::Vec3::splat(luma)) * T::lit(1.4))
+    }
+
     /// The [`Tonemapper`] applied to a linear colour, per channel for the scalar curves.
     /// [`Tonemapper::Identity`] only clamps to `[0, HDR_CAP]`, NaN to 0: the one operator
-    /// here whose result may exceed 1, for HDR output and furnace tests.
-    #[entry(formula = "uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | clamp(rgb, 0, 1e18), by tonemapper",
-            source = "Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024", tolerance = Tolerance::new(16.0, 6e-7))]
+    /// here whose result may exceed 1, for HDR output and furnace tests. Its bound is the
+    /// widest of its operators' ([`agx_punchy`]'s).
+    #[entry(formula = "uncharted2 | aces_narkowicz (per channel) | aces_hill | reinhard (per channel) | khr_pbr_neutral | agx | agx_punchy | clamp(rgb, 0, 1e18), by tonemapper",
+            source = "Hable 2010; Narkowicz 2015; Hill 2016; Reinhard et al. 2002; Khronos 2024; Sobotka 2023", tolerance = Tolerance::new(48.0, 2.5e-6))]
     #[inline]
     pub fn tonemap<T: Real>(#[Radiance] rgb: T::Vec3, #[choice] tonemapper: Tonemapper) -> T::Vec3 {
         match tonemapper {
@@ -215,6 +313,8 @@ catalogue! {
             Tonemapper::AcesHill => aces_hill::<T>(rgb),
             Tonemapper::Reinhard => rgb.map(reinhard),
             Tonemapper::KhrPbrNeutral => khr_pbr_neutral::<T>(rgb),
+            Tonemapper::Agx => agx::<T>(rgb),
+            Tonemapper::AgxPunchy => agx_punchy::<T>(rgb),
             Tonemapper::Identity => rgb.map(hdr_input),
         }
     }

@@ -16,6 +16,9 @@ pub enum Module {
     Tonemap,
     /// `brdf.wgsl`: microfacet and diffuse BRDF terms.
     Brdf,
+    /// `fresnel.wgsl`: f0 from an index of refraction, the exact dielectric and conductor
+    /// Fresnel equations and the F82-tint model. Needs `brdf`.
+    Fresnel,
     /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`.
     Ibl,
     /// `normal.wgsl`: normal mapping.
@@ -34,10 +37,11 @@ pub enum Module {
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 9] = [
+    pub const ALL: [Module; 10] = [
         Module::Color,
         Module::Tonemap,
         Module::Brdf,
+        Module::Fresnel,
         Module::Ibl,
         Module::Normal,
         Module::Light,
@@ -52,6 +56,7 @@ impl Module {
             Module::Color => "color",
             Module::Tonemap => "tonemap",
             Module::Brdf => "brdf",
+            Module::Fresnel => "fresnel",
             Module::Ibl => "ibl",
             Module::Normal => "normal",
             Module::Light => "light",
@@ -67,6 +72,7 @@ impl Module {
             Module::Color => include_str!("../shaders/color.wgsl"),
             Module::Tonemap => include_str!("../shaders/tonemap.wgsl"),
             Module::Brdf => include_str!("../shaders/brdf.wgsl"),
+            Module::Fresnel => include_str!("../shaders/fresnel.wgsl"),
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
             Module::Normal => include_str!("../shaders/normal.wgsl"),
             Module::Light => include_str!("../shaders/light.wgsl"),
@@ -80,7 +86,7 @@ impl Module {
     pub fn dependencies(self) -> &'static [Module] {
         match self {
             Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
-            Module::Ibl => &[Module::Brdf],
+            Module::Ibl | Module::Fresnel => &[Module::Brdf],
             Module::Light => &[Module::Color, Module::Normal],
             Module::Material => &[Module::Color],
             Module::Shade => &[

@@ -24,6 +24,10 @@ use refshade::testing::{
 use refshade::tonemap::*;
 use refshade::{Alpha, Roughness};
 
+/// How far a channel of AgX can fall as exposure rises, at the top of its range: 1 (a channel
+/// clipped there) less white's 0.997 (0.995 with the punchy look), with a margin.
+const AGX_TOP_DIP: f64 = 6e-3;
+
 /// Allowance on a directional albedo for quadrature error (the furnace's is 1e-7).
 const QUADRATURE_TOLERANCE: f64 = 1e-6;
 
@@ -199,12 +203,25 @@ proptest! {
             prop_assert!(f(x) <= f(y), "{name} falls between {x} and {y}");
             prop_assert!((0.0..=1.0).contains(&f(x)), "{name}({x}) = {}", f(x));
         }
-        let vector: [(&str, Colour); 2] = [("aces_hill", aces_hill::<f64>), ("khr_pbr_neutral", khr_pbr_neutral::<f64>)];
+        // Every channel rises with exposure, but for AgX near its top: a bright colour's
+        // channel that the outset lifts past 1 is clipped there, and settles to white's
+        // 0.997 as the others catch up (pure blue at 105 gives (0.935, 0.935, 1), at 254
+        // (0.997, 0.997, 0.997)). AGX_TOP_DIP bounds that fall.
+        let vector: [(&str, Colour, f64); 4] = [
+            ("aces_hill", aces_hill::<f64>, 1e-12),
+            ("khr_pbr_neutral", khr_pbr_neutral::<f64>, 1e-12),
+            ("agx", agx::<f64>, AGX_TOP_DIP),
+            ("agx_punchy", agx_punchy::<f64>, AGX_TOP_DIP),
+        ];
         let rgb = DVec3::new(tint.0, tint.1, tint.2) * grey;
-        for (name, f) in vector {
+        for (name, f, dip) in vector {
             let (a, b) = (f(rgb), f(rgb * scale));
             prop_assert!(a.min_element() >= 0.0 && a.max_element() <= 1.0, "{name}({rgb}) = {a}");
-            prop_assert!(b.cmpge(a - DVec3::splat(1e-12)).all(), "{name} falls from {rgb} to {}: {a} then {b}", rgb * scale);
+            prop_assert!(b.cmpge(a - DVec3::splat(dip)).all(), "{name} falls from {rgb} to {}: {a} then {b}", rgb * scale);
+            if dip > 1e-12 {
+                // Only at the top: where the brighter colour is still below white's 0.99.
+                prop_assert!(b.max_element() > 0.99 || b.cmpge(a - DVec3::splat(1e-12)).all(), "{name} falls below its top: {a} then {b}");
+            }
             let (g1, g2) = (f(DVec3::splat(x)), f(DVec3::splat(y)));
             prop_assert!(g2.cmpge(g1 - DVec3::splat(1e-12)).all(), "{name} falls along grey");
         }

@@ -31,6 +31,112 @@ fn cook_torrance(f0: f64, nv: f64, nl: f64, nh: f64, vh: f64, r: f64) -> f64 {
         / (4.0 * nv * nl)
 }
 
+/// The Fresnel equations as Born and Wolf write them, by Snell's law through the angles:
+/// r_s = (cos θ_i − η cos θ_t) / (cos θ_i + η cos θ_t), r_p = (η cos θ_i − cos θ_t) /
+/// (η cos θ_i + cos θ_t), unpolarised F = (r_s² + r_p²) / 2; 1 past the critical angle.
+fn dielectric_by_snell(c: f64, eta: f64) -> f64 {
+    let eta = eta.clamp(1e-4, 1e4);
+    let theta_i = c.acos();
+    let sin_t = theta_i.sin() / eta;
+    if sin_t > 1.0 {
+        return 1.0;
+    }
+    if eta == 1.0 {
+        return 0.0; // no interface (documented, also at grazing incidence)
+    }
+    let cos_t = sin_t.asin().cos();
+    let rs = (c - eta * cos_t) / (c + eta * cos_t);
+    let rp = (eta * c - cos_t) / (eta * c + cos_t);
+    0.5 * (rs * rs + rp * rp)
+}
+
+/// Wrensch's minimal AgX as his post prints it: GLSL matrices given column by column (so
+/// `M · v` sums v's components against each printed triple), the log2 encoding, the sigmoid
+/// in monomials, the punchy look (CDL power 1.35, saturation 1.4 about the luma before the
+/// power), and the 2.2 display exponent back to linear, clamped.
+fn agx_reference(rgb: [f64; 3], punchy: bool) -> [f64; 3] {
+    let columns = |m: [f64; 9], v: [f64; 3]| {
+        [0, 1, 2].map(|i| m[i] * v[0] + m[3 + i] * v[1] + m[6 + i] * v[2])
+    };
+    let inset = [
+        0.842479062253094,
+        0.0423282422610123,
+        0.0423756549057051,
+        0.0784335999999992,
+        0.878468636469772,
+        0.0784336,
+        0.0792237451477643,
+        0.0791661274605434,
+        0.879142973793104,
+    ];
+    let outset = [
+        1.19687900512017,
+        -0.0528968517574562,
+        -0.0529716355144438,
+        -0.0980208811401368,
+        1.15190312990417,
+        -0.0980434501171241,
+        -0.0990297440797205,
+        -0.0989611768448433,
+        1.15107367264116,
+    ];
+    let (min_ev, max_ev) = (-12.47393, 4.026069);
+    let v = columns(inset, rgb.map(|x| x.clamp(0.0, 1e18)));
+    let mut s = v.map(|x| {
+        let t = ((x.max(1e-10).log2() - min_ev) / (max_ev - min_ev)).clamp(0.0, 1.0);
+        15.5 * t.powi(6) - 40.14 * t.powi(5) + 31.96 * t.powi(4) - 6.868 * t.powi(3)
+            + 0.4298 * t * t
+            + 0.1191 * t
+            - 0.00232
+    });
+    if punchy {
+        let luma = 0.2126 * s[0] + 0.7152 * s[1] + 0.0722 * s[2];
+        s = s.map(|x| luma + 1.4 * (x.max(0.0).powf(1.35) - luma));
+    }
+    columns(outset, s).map(|x| x.max(0.0).powf(2.2).clamp(0.0, 1.0))
+}
+
+/// A complex number, for the conductor's reference.
+#[derive(Clone, Copy)]
+struct Complex(f64, f64);
+
+impl Complex {
+    fn add(self, o: Complex) -> Complex {
+        Complex(self.0 + o.0, self.1 + o.1)
+    }
+    fn sub(self, o: Complex) -> Complex {
+        Complex(self.0 - o.0, self.1 - o.1)
+    }
+    fn mul(self, o: Complex) -> Complex {
+        Complex(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+    fn norm2(self) -> f64 {
+        self.0 * self.0 + self.1 * self.1
+    }
+    /// The principal square root, by polar form.
+    fn sqrt(self) -> Complex {
+        let (r, phi) = (self.norm2().sqrt(), self.1.atan2(self.0));
+        Complex(r.sqrt() * (phi / 2.0).cos(), r.sqrt() * (phi / 2.0).sin())
+    }
+}
+
+/// The Fresnel equations with a complex index n = η + i k: w = n cos θ_t = √(n² − sin² θ_i)
+/// on the branch with Re w ≥ 0 (a wave that decays into the metal), r_s = (c − w)/(c + w),
+/// r_p = (n² c − w)/(n² c + w), F = (|r_s|² + |r_p|²) / 2.
+fn conductor_by_complex_snell(c: f64, eta: f64, k: f64) -> f64 {
+    let n = Complex(eta.clamp(1e-4, 1e4), k.clamp(0.0, 1e4));
+    let n2 = n.mul(n);
+    let w = n2.sub(Complex(1.0 - c * c, 0.0)).sqrt();
+    let cc = Complex(c, 0.0);
+    let (s_num, s_den) = (cc.sub(w), cc.add(w));
+    let n2c = n2.mul(cc);
+    let (p_num, p_den) = (n2c.sub(w), n2c.add(w));
+    if s_den.norm2() == 0.0 {
+        return 0.0; // n = 1 at grazing incidence: no interface (documented)
+    }
+    0.5 * (s_num.norm2() / s_den.norm2() + p_num.norm2() / p_den.norm2())
+}
+
 fn rows(m: [[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
     m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
 }
@@ -61,6 +167,8 @@ fn tonemap(c: &[f64], code: u32) -> Vec<f64> {
         2 => by_name("aces_hill", c, &[]),
         3 => per_channel("reinhard"),
         4 => by_name("khr_pbr_neutral", c, &[]),
+        5 => by_name("agx", c, &[]),
+        6 => by_name("agx_punchy", c, &[]),
         _ => c.iter().map(|x| x.clamp(0.0, 1e18)).collect(),
     }
 }
@@ -97,6 +205,35 @@ fn references() -> Vec<(&'static str, Reference)> {
             v3(r)
                 .iter()
                 .map(|f0| schlick(*f0, (1.0 - r[4]).max(*f0), r[3]))
+                .collect()
+        }),
+        ("f0_from_ior", |r, _| {
+            let n = r[0].clamp(1.0, 1e4);
+            vec![((n - 1.0) / (n + 1.0)).powi(2)]
+        }),
+        ("dielectric_f0", |r, _| {
+            let n = r[0].clamp(1.0, 1e4);
+            let f0 = ((n - 1.0) / (n + 1.0)).powi(2);
+            (1..4).map(|c| (f0 * r[c]).min(1.0) * r[4]).collect()
+        }),
+        ("fresnel_dielectric", |r, _| {
+            vec![dielectric_by_snell(r[0], r[1])]
+        }),
+        ("fresnel_conductor", |r, _| {
+            (0..3)
+                .map(|c| conductor_by_complex_snell(r[0], r[1 + c], r[4 + c]))
+                .collect()
+        }),
+        ("fresnel_f82_tint", |r, _| {
+            let schlick = |f0: f64, mu: f64| f0 + (1.0 - f0) * (1.0 - mu).powi(5);
+            let mu_bar = 1.0 / 7.0;
+            (0..3)
+                .map(|c| {
+                    let (f0, tint) = (r[1 + c], r[4 + c]);
+                    // b fixed by F(1/7) = tint · F_s(1/7): F_s(1/7) − b (1/7)(6/7)⁶ = tint F_s.
+                    let b = schlick(f0, mu_bar) * (1.0 - tint) / (mu_bar * (1.0 - mu_bar).powi(6));
+                    (schlick(f0, r[0]) - b * r[0] * (1.0 - r[0]).powi(6)).max(0.0)
+                })
                 .collect()
         }),
         ("diffuse_lambert", |r, _| {
@@ -193,6 +330,8 @@ fn references() -> Vec<(&'static str, Reference)> {
             c.map(|v| v * new_peak / peak * (1.0 - g) + new_peak * g)
                 .to_vec()
         }),
+        ("agx", |r, _| agx_reference(v3(r), false).to_vec()),
+        ("agx_punchy", |r, _| agx_reference(v3(r), true).to_vec()),
         ("hammersley", |_, u| {
             let (i, n) = (u[0], u[1]);
             let (mut bits, mut inverse, mut place) = (i, 0.0, 0.5);

@@ -37,7 +37,8 @@ pub struct RenderArgs {
     /// Image width and height in pixels.
     #[arg(long, default_value_t = 512)]
     size: usize,
-    /// Tone mapper: uncharted2, aces-narkowicz, aces-hill, reinhard, khr-pbr-neutral, none
+    /// Tone mapper: uncharted2, aces-narkowicz, aces-hill, reinhard, khr-pbr-neutral, agx,
+    /// agx-punchy, none
     /// (default: the scene's, none for furnace).
     #[arg(long)]
     tonemap: Option<String>,

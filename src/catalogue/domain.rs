@@ -90,6 +90,19 @@ pub enum Domain {
     SignedCosine,
     /// A distance, `[0, ∞)`; measured over `[0, 100]`.
     Distance,
+    /// An index of refraction against air, `[1, ∞)`; measured over `[1, 3]` (water 1.33,
+    /// glass 1.5, diamond 2.42).
+    Ior,
+    /// A ratio of indices of refraction, far medium over incident, or the real part of a
+    /// metal's complex index, `(0, ∞)`; measured over `[0.05, 5]` (silver's n is 0.05 to 0.2
+    /// in the visible, glass seen from inside 1/1.5).
+    RelativeIor,
+    /// A conductor's extinction coefficient k, `[0, ∞)`; measured over `[0, 10]` (metals in
+    /// the visible, aluminium's k reaching 8).
+    Extinction,
+    /// A non-negative factor or colour that may pass 1 (KHR_materials_specular's colour),
+    /// `[0, ∞)`; measured over `[0, 8]`.
+    Factor,
     /// A sample index, any `u32`.
     SampleIndex,
     /// A sample count, `[1, 2²⁴]`.
@@ -114,6 +127,10 @@ impl Domain {
             Domain::MipLevels => (1.0, 16.0),
             Domain::Derivative | Domain::SignedCosine => (-1.0, 1.0),
             Domain::Distance => (0.0, 100.0),
+            Domain::Ior => (1.0, 3.0),
+            Domain::RelativeIor => (0.05, 5.0),
+            Domain::Extinction => (0.0, 10.0),
+            Domain::Factor => (0.0, 8.0),
             Domain::Radiance => (0.0, 64.0),
             Domain::WhitePoint => (0.5, 16.0),
             Domain::SampleIndex => (0.0, 4096.0),
@@ -155,6 +172,12 @@ impl Domain {
             Domain::Derivative => &[-1.0, 0.0, 0.25, 1.0],
             Domain::SignedCosine => &[-1.0, 0.0, 0.5, 0.9, 1.0],
             Domain::Distance => &[0.0, 1e-3, 1.0, 10.0, 100.0],
+            Domain::Ior => &[1.0, 1.0 + 1e-6, 1.33, 1.5, 2.42, 3.0],
+            // Through 1 (no interface) and the glass interface seen from both sides.
+            Domain::RelativeIor => &[0.05, 1.0 / 1.5, 1.0 - 1e-6, 1.0, 1.0 + 1e-6, 1.5, 5.0],
+            Domain::Extinction => &[0.0, 1e-3, 1.0, 3.5, 10.0],
+            // 25 times glass's f0 of 0.04 is 1, where the specular colour's min(·, 1) binds.
+            Domain::Factor => &[0.0, 1.0, 8.0],
             Domain::SampleIndex => &[0.0, 1.0, 4095.0],
             // The default 1,024, non-powers of two, and past lavapipe's 65,535 loop iterations.
             Domain::SampleCount => &[1.0, 2.0, 3.0, 100.0, 1000.0, 1024.0, 4096.0, 100_000.0],
@@ -231,6 +254,10 @@ impl Domain {
             Domain::Derivative => "[-1,1]",
             Domain::SignedCosine => "cosine [-1,1]",
             Domain::Distance => "distance",
+            Domain::Ior => "ior >= 1",
+            Domain::RelativeIor => "ior ratio > 0",
+            Domain::Extinction => "k >= 0",
+            Domain::Factor => "factor >= 0",
             Domain::SampleIndex => "index",
             Domain::SampleCount => "count",
             Domain::Choice(_) => "choice",

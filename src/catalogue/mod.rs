@@ -224,6 +224,7 @@ impl Entry {
 /// Every module's declared entries, in catalogue order.
 const PARTS: &[&[Entry]] = &[
     crate::brdf::Declared::<f64>::ENTRIES,
+    crate::fresnel::Declared::<f64>::ENTRIES,
     crate::color::Declared::<f64>::ENTRIES,
     crate::tonemap::Declared::<f64>::ENTRIES,
     crate::ibl::Declared::<f64>::ENTRIES,
