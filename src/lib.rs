@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod anisotropy;
 pub mod blend;
 pub mod brdf;
 pub mod catalogue;

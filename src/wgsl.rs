@@ -19,6 +19,9 @@ pub enum Module {
     /// `fresnel.wgsl`: f0 from an index of refraction, the exact dielectric and conductor
     /// Fresnel equations and the F82-tint model. Needs `brdf`.
     Fresnel,
+    /// `anisotropy.wgsl`: anisotropic GGX and its visibility (KHR_materials_anisotropy).
+    /// Needs `brdf`.
+    Anisotropy,
     /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`.
     Ibl,
     /// `normal.wgsl`: normal mapping.
@@ -37,11 +40,12 @@ pub enum Module {
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 10] = [
+    pub const ALL: [Module; 11] = [
         Module::Color,
         Module::Tonemap,
         Module::Brdf,
         Module::Fresnel,
+        Module::Anisotropy,
         Module::Ibl,
         Module::Normal,
         Module::Light,
@@ -57,6 +61,7 @@ impl Module {
             Module::Tonemap => "tonemap",
             Module::Brdf => "brdf",
             Module::Fresnel => "fresnel",
+            Module::Anisotropy => "anisotropy",
             Module::Ibl => "ibl",
             Module::Normal => "normal",
             Module::Light => "light",
@@ -73,6 +78,7 @@ impl Module {
             Module::Tonemap => include_str!("../shaders/tonemap.wgsl"),
             Module::Brdf => include_str!("../shaders/brdf.wgsl"),
             Module::Fresnel => include_str!("../shaders/fresnel.wgsl"),
+            Module::Anisotropy => include_str!("../shaders/anisotropy.wgsl"),
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
             Module::Normal => include_str!("../shaders/normal.wgsl"),
             Module::Light => include_str!("../shaders/light.wgsl"),
@@ -86,7 +92,7 @@ impl Module {
     pub fn dependencies(self) -> &'static [Module] {
         match self {
             Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
-            Module::Ibl | Module::Fresnel => &[Module::Brdf],
+            Module::Ibl | Module::Fresnel | Module::Anisotropy => &[Module::Brdf],
             Module::Light => &[Module::Color, Module::Normal],
             Module::Material => &[Module::Color],
             Module::Shade => &[

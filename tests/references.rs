@@ -236,6 +236,34 @@ fn references() -> Vec<(&'static str, Reference)> {
                 })
                 .collect()
         }),
+        ("anisotropic_alphas", |r, _| {
+            let (rough, s) = (r[0].clamp(0.0, 1.0), r[1].clamp(0.0, 1.0));
+            let a = rough * rough;
+            vec![a + (1.0 - a) * s * s, a]
+        }),
+        ("d_ggx_anisotropic", |r, _| {
+            // Heitz 2014, eq. 83, with the documented floors (α ≥ 1e-8, x² ≥ 1).
+            let (at, ab) = (r[3].clamp(1e-8, 1.0), r[4].clamp(1e-8, 1.0));
+            let (nh, th, bh) = (
+                r[0].clamp(0.0, 1.0),
+                r[1].clamp(-1.0, 1.0),
+                r[2].clamp(-1.0, 1.0),
+            );
+            let x2 = (th * th / (at * at) + bh * bh / (ab * ab) + nh * nh).max(1.0);
+            vec![1.0 / (PI * at * ab * x2 * x2)]
+        }),
+        ("v_smith_ggx_correlated_anisotropic", |r, _| {
+            // Through Heitz's Λ(ω) = (−1 + √(1 + (α_t² t² + α_b² b²) / n²)) / 2 and
+            // G2 = 1 / (1 + Λ(v) + Λ(l)), V = G2 / (4 n·v n·l).
+            let (nv, nl) = (r[0].clamp(1e-18, 1.0), r[1].clamp(1e-18, 1.0));
+            let (at, ab) = (r[6].clamp(0.0, 1.0), r[7].clamp(0.0, 1.0));
+            let lambda = |t: f64, b: f64, n: f64| {
+                let (t, b) = (t.clamp(-1.0, 1.0), b.clamp(-1.0, 1.0));
+                (-1.0 + (1.0 + (at * at * t * t + ab * ab * b * b) / (n * n)).sqrt()) / 2.0
+            };
+            let g2 = 1.0 / (1.0 + lambda(r[2], r[3], nv) + lambda(r[4], r[5], nl));
+            vec![g2 / (4.0 * nv * nl)]
+        }),
         ("diffuse_lambert", |r, _| {
             v3(r).iter().map(|a| a / PI).collect()
         }),

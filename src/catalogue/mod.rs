@@ -225,6 +225,7 @@ impl Entry {
 const PARTS: &[&[Entry]] = &[
     crate::brdf::Declared::<f64>::ENTRIES,
     crate::fresnel::Declared::<f64>::ENTRIES,
+    crate::anisotropy::Declared::<f64>::ENTRIES,
     crate::color::Declared::<f64>::ENTRIES,
     crate::tonemap::Declared::<f64>::ENTRIES,
     crate::ibl::Declared::<f64>::ENTRIES,
