@@ -52,3 +52,28 @@ fn v_smith_ggx_correlated_anisotropic(
     let ll = refshade_anisotropic_length(t_dot_l, b_dot_l, nl, at, ab);
     return 0.5 / (nl * lv + nv * ll);
 }
+
+// Anisotropic GGX visible-normal sampling in the tangent frame (x along t, y along b): v
+// stretched by (alpha_t, alpha_b, 1), a uniform point on the spherical cap, unstretched.
+// h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α_t v.x, α_b v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)  [Heitz 2018; Dupuy and Benyoub 2023]
+// v.z is clamped to >= 0; a zero v is taken as the normal.
+fn importance_sample_ggx_visible_anisotropic(xi: vec2<f32>, v: vec3<f32>, alpha_t: f32, alpha_b: f32) -> vec3<f32> {
+    let at = clamp(alpha_t, REFSHADE_ALPHA_FLOOR, 1.0);
+    let ab = clamp(alpha_b, REFSHADE_ALPHA_FLOOR, 1.0);
+    // v in the configuration where the microsurface is the unit hemisphere.
+    let stretched = vec3<f32>(at * v.x, ab * v.y, max(v.z, 0.0));
+    let len2 = dot(stretched, stretched);
+    let wi = select(vec3<f32>(0.0, 0.0, 1.0), stretched / sqrt(len2), len2 > 0.0);
+    // A uniform direction on the spherical cap z >= -wi.z, offset by wi: a visible normal.
+    let phi = (2.0 * REFSHADE_PI) * saturate(xi.x);
+    // The cap's z = 1 - s, s = xi.y (1 + wi.z); near xi.y = 1, h.z = (1 + wi.z)(1 - xi.y) and
+    // 2 - s = h.z + (1 - wi.z), 1 - wi.z = |wi.xy|^2 / (1 + wi.z): sums that do not cancel.
+    let s = saturate(xi.y) * (1.0 + wi.z);
+    let hz = (1.0 + wi.z) * (1.0 - saturate(xi.y));
+    let sin_theta = sqrt(max(s * (hz + (wi.x * wi.x + wi.y * wi.y) / (1.0 + wi.z)), 0.0));
+    let h = vec3<f32>(sin_theta * cos(phi) + wi.x, sin_theta * sin(phi) + wi.y, hz);
+    // Back to the microsurface of widths alpha_t, alpha_b.
+    let unstretched = vec3<f32>(at * h.x, ab * h.y, max(h.z, 0.0));
+    let len2_h = dot(unstretched, unstretched);
+    return select(vec3<f32>(0.0, 0.0, 1.0), unstretched / sqrt(len2_h), len2_h > 0.0);
+}

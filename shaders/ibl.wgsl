@@ -1,4 +1,5 @@
-// refshade ibl.wgsl: split-sum image-based lighting. Twin of src/ibl.rs. Needs brdf.wgsl.
+// refshade ibl.wgsl: split-sum image-based lighting. Twin of src/ibl.rs. Needs brdf.wgsl and
+// anisotropy.wgsl (the visible-normal sampler).
 
 // The codes of the `model` argument of dfg.
 const DFG_MODEL_SCHLICK_GGX: u32 = 0u;
@@ -32,25 +33,9 @@ fn importance_sample_ggx(xi: vec2<f32>, alpha: f32) -> vec3<f32> {
 // GGX visible-normal sampling: a tangent-space half
 // h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α v.x, α v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)  [Heitz 2018; Dupuy and Benyoub 2023]
 // vector with density G1(v) max(0, v.h) D(h) / (n.v), by the spherical-cap construction.
-// v.z is clamped to >= 0; a zero v is taken as the normal.
+// The anisotropic sampler (anisotropy.wgsl) at alpha_t = alpha_b.
 fn importance_sample_ggx_visible(xi: vec2<f32>, v: vec3<f32>, alpha: f32) -> vec3<f32> {
-    let a = clamp(alpha, REFSHADE_ALPHA_FLOOR, 1.0);
-    // v in the configuration where the microsurface is the unit hemisphere.
-    let stretched = vec3<f32>(a * v.x, a * v.y, max(v.z, 0.0));
-    let len2 = dot(stretched, stretched);
-    let wi = select(vec3<f32>(0.0, 0.0, 1.0), stretched / sqrt(len2), len2 > 0.0);
-    // A uniform direction on the spherical cap z >= -wi.z, offset by wi: a visible normal.
-    let phi = (2.0 * REFSHADE_PI) * saturate(xi.x);
-    // z = (1 - xi.y)(1 + wi.z) - wi.z as 1 - s, s = xi.y (1 + wi.z): neither z nor
-    // sin^2 theta = s (2 - s) cancels.
-    let s = saturate(xi.y) * (1.0 + wi.z);
-    let z = 1.0 - s;
-    let sin_theta = sqrt(max(s * (2.0 - s), 0.0));
-    let h = vec3<f32>(sin_theta * cos(phi), sin_theta * sin(phi), z) + wi;
-    // Back to the microsurface of width alpha.
-    let unstretched = vec3<f32>(a * h.x, a * h.y, max(h.z, 0.0));
-    let len2_h = dot(unstretched, unstretched);
-    return select(vec3<f32>(0.0, 0.0, 1.0), unstretched / sqrt(len2_h), len2_h > 0.0);
+    return importance_sample_ggx_visible_anisotropic(xi, v, alpha, alpha);
 }
 
 // Split-sum DFG term (scale, bias), E_spec = f0 scale + bias

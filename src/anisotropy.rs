@@ -8,7 +8,7 @@
 
 use crate::brdf::{ALPHA_FLOOR, COSINE_FLOOR};
 use crate::catalogue::declare::catalogue;
-use crate::real::{Alpha, Real, Roughness, Vector2};
+use crate::real::{Alpha, Real, Roughness, Vector2, Vector3};
 
 catalogue! {
     module: Anisotropy;
@@ -89,5 +89,58 @@ catalogue! {
             (x * x + y * y + n * n).sqrt()
         };
         T::lit(0.5) / (nl * length(t_dot_v, b_dot_v, nv) + nv * length(t_dot_l, b_dot_l, nl))
+    }
+
+    /// A half vector in the tangent frame (x along t, y along b, z along n) drawn from the
+    /// anisotropic GGX distribution of normals visible from v,
+    /// D_v(h) = G1(v) max(0, v·h) D(h) / (n·v), by the spherical-cap construction: v stretched
+    /// by (α_t, α_b, 1) to the configuration where the microsurface is the unit hemisphere, a
+    /// uniform point on the cap z ≥ −wi.z offset by wi, and the result unstretched.
+    ///
+    /// v is a direction of any nonzero length; its z is clamped to ≥ 0, and a zero vector is
+    /// taken as the normal. ξ is clamped to `[0, 1]`, both α to `[ALPHA_FLOOR, 1]`. The
+    /// result has unit length and v·h ≥ 0 for v above the horizon. D is even in t·h and b·h,
+    /// so one octant of v stands for all in the measured domain. At α_t = α_b it is
+    /// `importance_sample_ggx_visible`, bit for bit.
+    #[entry(formula = "h = unstretch(wi + uniform point on the cap z ≥ −wi.z), wi = normalize(α_t v.x, α_b v.y, v.z); density G1(v) max(0, v·h) D(h) / (n·v)",
+            source = "Heitz 2018; Dupuy and Benyoub 2023", tolerance = Tolerance::new(8.0, 6e-5))]
+    #[inline]
+    pub fn importance_sample_ggx_visible_anisotropic<T: Real>(
+        #[UnitInterval] xi: T::Vec2,
+        #[Direction] v: T::Vec3,
+        #[Alpha] alpha_t: Alpha<T>,
+        #[Alpha] alpha_b: Alpha<T>,
+    ) -> T::Vec3 {
+        let floor = T::lit(ALPHA_FLOOR);
+        let at = alpha_t.0.clamp_to(floor, T::ONE);
+        let ab = alpha_b.0.clamp_to(floor, T::ONE);
+        // v in the configuration where the microsurface is the unit hemisphere.
+        let stretched = T::Vec3::new(at * v.x(), ab * v.y(), v.z().max(T::ZERO));
+        let len2 = stretched.dot(stretched);
+        let wi = if len2 > T::ZERO {
+            stretched / len2.sqrt()
+        } else {
+            T::Vec3::new(T::ZERO, T::ZERO, T::ONE)
+        };
+        // A uniform direction on the spherical cap z ≥ −wi.z, offset by wi: a visible normal.
+        let phi = T::lit(2.0 * core::f64::consts::PI) * xi.x().saturate();
+        // The cap's z = (1 − ξ.y)(1 + wi.z) − wi.z = 1 − s with s = ξ.y (1 + wi.z), and
+        // sin²θ = s (2 − s). Near ξ.y = 1 both h.z = z + wi.z and 2 − s cancel (500-fold at
+        // ξ.y = 0.999, wi.z = 0.994), so each comes from a sum of non-negative terms:
+        // h.z = (1 + wi.z)(1 − ξ.y), and 2 − s = h.z + (1 − wi.z) with
+        // 1 − wi.z = (wi.x² + wi.y²) / (1 + wi.z).
+        let s = xi.y().saturate() * (T::ONE + wi.z());
+        let hz = (T::ONE + wi.z()) * (T::ONE - xi.y().saturate());
+        let two_minus_s = hz + (wi.x() * wi.x() + wi.y() * wi.y()) / (T::ONE + wi.z());
+        let sin_theta = (s * two_minus_s).max(T::ZERO).sqrt();
+        let h = T::Vec3::new(sin_theta * phi.cos() + wi.x(), sin_theta * phi.sin() + wi.y(), hz);
+        // Back to the microsurface of widths α_t, α_b.
+        let unstretched = T::Vec3::new(at * h.x(), ab * h.y(), h.z().max(T::ZERO));
+        let len2 = unstretched.dot(unstretched);
+        if len2 > T::ZERO {
+            unstretched / len2.sqrt()
+        } else {
+            T::Vec3::new(T::ZERO, T::ZERO, T::ONE)
+        }
     }
 }

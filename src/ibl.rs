@@ -80,31 +80,8 @@ catalogue! {
         #[Direction] v: T::Vec3,
         #[Alpha] alpha: Alpha<T>,
     ) -> T::Vec3 {
-        let a = alpha.0.clamp_to(T::lit(ALPHA_FLOOR), T::ONE);
-        // v in the configuration where the microsurface is the unit hemisphere.
-        let stretched = T::Vec3::new(a * v.x(), a * v.y(), v.z().max(T::ZERO));
-        let len2 = stretched.dot(stretched);
-        let wi = if len2 > T::ZERO {
-            stretched / len2.sqrt()
-        } else {
-            T::Vec3::new(T::ZERO, T::ZERO, T::ONE)
-        };
-        // A uniform direction on the spherical cap z ≥ −wi.z, offset by wi: a visible normal.
-        let phi = T::lit(2.0 * core::f64::consts::PI) * xi.x().saturate();
-        // z = (1 − ξ.y)(1 + wi.z) − wi.z, written as 1 − s with s = ξ.y (1 + wi.z) so that
-        // neither z nor sin²θ = s (2 − s) cancels.
-        let s = xi.y().saturate() * (T::ONE + wi.z());
-        let z = T::ONE - s;
-        let sin_theta = (s * (T::lit(2.0) - s)).max(T::ZERO).sqrt();
-        let h = T::Vec3::new(sin_theta * phi.cos(), sin_theta * phi.sin(), z) + wi;
-        // Back to the microsurface of width α.
-        let unstretched = T::Vec3::new(a * h.x(), a * h.y(), h.z().max(T::ZERO));
-        let len2 = unstretched.dot(unstretched);
-        if len2 > T::ZERO {
-            unstretched / len2.sqrt()
-        } else {
-            T::Vec3::new(T::ZERO, T::ZERO, T::ONE)
-        }
+        // The anisotropic sampler at α_t = α_b: the same operations, so the same bits.
+        crate::anisotropy::importance_sample_ggx_visible_anisotropic(xi, v, alpha, alpha)
     }
 
     /// The split-sum second factor (scale, bias), with E_spec = f0 · scale + bias

@@ -22,7 +22,8 @@ pub enum Module {
     /// `anisotropy.wgsl`: anisotropic GGX and its visibility (KHR_materials_anisotropy).
     /// Needs `brdf`.
     Anisotropy,
-    /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`.
+    /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`
+    /// and `anisotropy` (its visible-normal sampler).
     Ibl,
     /// `normal.wgsl`: normal mapping.
     Normal,
@@ -92,7 +93,8 @@ impl Module {
     pub fn dependencies(self) -> &'static [Module] {
         match self {
             Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
-            Module::Ibl | Module::Fresnel | Module::Anisotropy => &[Module::Brdf],
+            Module::Fresnel | Module::Anisotropy => &[Module::Brdf],
+            Module::Ibl => &[Module::Brdf, Module::Anisotropy],
             Module::Light => &[Module::Color, Module::Normal],
             Module::Material => &[Module::Color],
             Module::Shade => &[

@@ -149,3 +149,44 @@ fn alphas_meet_their_ends() {
         assert_eq!((full.x, full.y), (1.0, r * r));
     }
 }
+
+#[test]
+fn visible_normal_sampler_fits_the_anisotropic_visible_density() {
+    // D_v(h) = G1(v) max(0, v·h) D(h) / (n·v), with D and G1 transcribed here from Heitz
+    // 2014 (eq. 83 and Λ of eq. 86), not refshade's.
+    use refshade::testing::{Check, ChiSquare};
+    let mut seed = 7;
+    for (at, ab) in [(0.5, 0.1), (0.1, 0.6), (1.0, 0.3)] {
+        for v in [
+            DVec3::new(0.5, 0.2, 0.84),
+            DVec3::new(-0.3, 0.9, 0.3),
+            DVec3::Z,
+        ] {
+            let v = v.normalize();
+            let d = |h: DVec3| {
+                let x2 = (h.x / at).powi(2) + (h.y / ab).powi(2) + h.z * h.z;
+                1.0 / (std::f64::consts::PI * at * ab * x2 * x2)
+            };
+            let lambda = (-1.0
+                + (1.0 + ((at * v.x).powi(2) + (ab * v.y).powi(2)) / (v.z * v.z)).sqrt())
+                / 2.0;
+            let g1 = 1.0 / (1.0 + lambda);
+            let pdf = |h: DVec3| {
+                if h.z > 0.0 {
+                    g1 * v.dot(h).max(0.0) * d(h) / v.z
+                } else {
+                    0.0
+                }
+            };
+            seed += 1;
+            let report = ChiSquare::new().seed(seed).significance(1e-4).check(
+                |xi: glam::DVec2| {
+                    importance_sample_ggx_visible_anisotropic::<f64>(xi, v, Alpha(at), Alpha(ab))
+                },
+                pdf,
+            );
+            assert!(report.pass(), "α ({at}, {ab}), v {v}: {report}");
+            assert!((report.density_integral - 1.0).abs() < 1e-3, "{report}");
+        }
+    }
+}

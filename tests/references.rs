@@ -511,11 +511,16 @@ fn every_function_matches_its_independent_reference() {
     let refs = references();
     let mut failures = Vec::new();
     // dfg is checked against quadrature below; the visible-normal sampler has no closed form
-    // of its ξ-to-h map, and is checked by its distribution (chi-square) in physics.rs.
-    for entry in CATALOGUE
-        .iter()
-        .filter(|e| !["dfg", "importance_sample_ggx_visible"].contains(&e.name))
-    {
+    // of its ξ-to-h map, and is checked by its distribution (chi-square) in physics.rs, its
+    // anisotropic form in anisotropy.rs.
+    for entry in CATALOGUE.iter().filter(|e| {
+        ![
+            "dfg",
+            "importance_sample_ggx_visible",
+            "importance_sample_ggx_visible_anisotropic",
+        ]
+        .contains(&e.name)
+    }) {
         let reference = refs.iter().find(|(n, _)| *n == entry.name).map(|(_, f)| *f);
         let Some(reference) = reference else {
             failures.push(format!("{}: no independent reference", entry.name));
