@@ -6,6 +6,7 @@ pub mod blend;
 pub mod brdf;
 pub mod catalogue;
 pub mod choice;
+pub mod clearcoat;
 pub mod color;
 pub mod env;
 pub mod fresnel;

@@ -22,6 +22,9 @@ pub enum Module {
     /// `anisotropy.wgsl`: anisotropic GGX and its visibility (KHR_materials_anisotropy).
     /// Needs `brdf`.
     Anisotropy,
+    /// `clearcoat.wgsl`: the clear coat's lobe, its visibility and its layering
+    /// (KHR_materials_clearcoat). Needs `brdf`.
+    Clearcoat,
     /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`
     /// and `anisotropy` (its visible-normal sampler).
     Ibl,
@@ -41,12 +44,13 @@ pub enum Module {
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 11] = [
+    pub const ALL: [Module; 12] = [
         Module::Color,
         Module::Tonemap,
         Module::Brdf,
         Module::Fresnel,
         Module::Anisotropy,
+        Module::Clearcoat,
         Module::Ibl,
         Module::Normal,
         Module::Light,
@@ -63,6 +67,7 @@ impl Module {
             Module::Brdf => "brdf",
             Module::Fresnel => "fresnel",
             Module::Anisotropy => "anisotropy",
+            Module::Clearcoat => "clearcoat",
             Module::Ibl => "ibl",
             Module::Normal => "normal",
             Module::Light => "light",
@@ -80,6 +85,7 @@ impl Module {
             Module::Brdf => include_str!("../shaders/brdf.wgsl"),
             Module::Fresnel => include_str!("../shaders/fresnel.wgsl"),
             Module::Anisotropy => include_str!("../shaders/anisotropy.wgsl"),
+            Module::Clearcoat => include_str!("../shaders/clearcoat.wgsl"),
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
             Module::Normal => include_str!("../shaders/normal.wgsl"),
             Module::Light => include_str!("../shaders/light.wgsl"),
@@ -93,7 +99,7 @@ impl Module {
     pub fn dependencies(self) -> &'static [Module] {
         match self {
             Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
-            Module::Fresnel | Module::Anisotropy => &[Module::Brdf],
+            Module::Fresnel | Module::Anisotropy | Module::Clearcoat => &[Module::Brdf],
             Module::Ibl => &[Module::Brdf, Module::Anisotropy],
             Module::Light => &[Module::Color, Module::Normal],
             Module::Material => &[Module::Color],

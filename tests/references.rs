@@ -264,6 +264,30 @@ fn references() -> Vec<(&'static str, Reference)> {
             let g2 = 1.0 / (1.0 + lambda(r[2], r[3], nv) + lambda(r[4], r[5], nl));
             vec![g2 / (4.0 * nv * nl)]
         }),
+        ("v_kelemen", |r, _| {
+            vec![1.0 / (4.0 * r[0].max(1e-18).powi(2))]
+        }),
+        ("specular_clearcoat", |r, u| {
+            // Shade level: r_c >= 0.045, n·v >= 1e-4.
+            let (nv, nl, nh, vh) = (r[0].max(1e-4), r[1], r[2], r[3]);
+            let alpha = r[4].max(0.045).powi(2);
+            let v = match u[0] {
+                0 => 1.0 / (4.0 * vh.max(1e-4).powi(2)),
+                _ => v_correlated(nv, nl.max(1e-18), alpha),
+            };
+            vec![d_ggx(nh, alpha) * v * schlick(0.04, 1.0, vh)]
+        }),
+        ("clearcoat_layer", |r, _| {
+            let (coat, c, e) = (
+                r[3].clamp(0.0, 1e18),
+                r[4].clamp(0.0, 1.0),
+                r[5].clamp(0.0, 1.0),
+            );
+            v3(r)
+                .iter()
+                .map(|b| b.clamp(0.0, 1e18) * (1.0 - c * e) + c * coat)
+                .collect()
+        }),
         ("diffuse_lambert", |r, _| {
             v3(r).iter().map(|a| a / PI).collect()
         }),

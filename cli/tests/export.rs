@@ -113,7 +113,7 @@ fn a_module_brings_its_dependencies_and_no_more() {
     let dir = scratch("ibl");
     let file = export(&dir, &["--lang", "hlsl", "--module", "ibl"]);
     let text = std::fs::read_to_string(file).unwrap();
-    assert!(text.contains("modules brdf, ibl"));
+    assert!(text.contains("modules brdf, anisotropy, ibl"));
     assert!(text.contains("dfg(") && text.contains("lambda_ggx("));
     assert!(!text.contains("aces_hill("));
     std::fs::remove_dir_all(dir).ok();

@@ -226,6 +226,7 @@ const PARTS: &[&[Entry]] = &[
     crate::brdf::Declared::<f64>::ENTRIES,
     crate::fresnel::Declared::<f64>::ENTRIES,
     crate::anisotropy::Declared::<f64>::ENTRIES,
+    crate::clearcoat::Declared::<f64>::ENTRIES,
     crate::color::Declared::<f64>::ENTRIES,
     crate::tonemap::Declared::<f64>::ENTRIES,
     crate::ibl::Declared::<f64>::ENTRIES,
