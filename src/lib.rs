@@ -26,6 +26,7 @@ pub mod real;
 pub mod render;
 pub mod report;
 pub mod shade;
+pub mod sheen;
 #[cfg(feature = "testing")]
 pub mod testing;
 pub mod tonemap;

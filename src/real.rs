@@ -73,6 +73,8 @@ pub trait Real:
     }
     /// The base-2 logarithm; −∞ at 0, NaN for negative input.
     fn log2(self) -> Self;
+    /// e raised to `self`.
+    fn exp(self) -> Self;
     /// Sine of an angle in radians.
     fn sin(self) -> Self;
     /// Cosine of an angle in radians.
@@ -223,6 +225,10 @@ macro_rules! impl_real {
             #[inline]
             fn log2(self) -> Self {
                 $t::log2(self)
+            }
+            #[inline]
+            fn exp(self) -> Self {
+                $t::exp(self)
             }
             #[inline]
             fn sin(self) -> Self {

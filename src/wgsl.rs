@@ -25,6 +25,8 @@ pub enum Module {
     /// `clearcoat.wgsl`: the clear coat's lobe, its visibility and its layering
     /// (KHR_materials_clearcoat). Needs `brdf`.
     Clearcoat,
+    /// `sheen.wgsl`: the sheen lobe's visibility terms (KHR_materials_sheen). Needs `brdf`.
+    Sheen,
     /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`
     /// and `anisotropy` (its visible-normal sampler).
     Ibl,
@@ -44,13 +46,14 @@ pub enum Module {
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 12] = [
+    pub const ALL: [Module; 13] = [
         Module::Color,
         Module::Tonemap,
         Module::Brdf,
         Module::Fresnel,
         Module::Anisotropy,
         Module::Clearcoat,
+        Module::Sheen,
         Module::Ibl,
         Module::Normal,
         Module::Light,
@@ -68,6 +71,7 @@ impl Module {
             Module::Fresnel => "fresnel",
             Module::Anisotropy => "anisotropy",
             Module::Clearcoat => "clearcoat",
+            Module::Sheen => "sheen",
             Module::Ibl => "ibl",
             Module::Normal => "normal",
             Module::Light => "light",
@@ -86,6 +90,7 @@ impl Module {
             Module::Fresnel => include_str!("../shaders/fresnel.wgsl"),
             Module::Anisotropy => include_str!("../shaders/anisotropy.wgsl"),
             Module::Clearcoat => include_str!("../shaders/clearcoat.wgsl"),
+            Module::Sheen => include_str!("../shaders/sheen.wgsl"),
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
             Module::Normal => include_str!("../shaders/normal.wgsl"),
             Module::Light => include_str!("../shaders/light.wgsl"),
@@ -99,7 +104,9 @@ impl Module {
     pub fn dependencies(self) -> &'static [Module] {
         match self {
             Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
-            Module::Fresnel | Module::Anisotropy | Module::Clearcoat => &[Module::Brdf],
+            Module::Fresnel | Module::Anisotropy | Module::Clearcoat | Module::Sheen => {
+                &[Module::Brdf]
+            }
             Module::Ibl => &[Module::Brdf, Module::Anisotropy],
             Module::Light => &[Module::Color, Module::Normal],
             Module::Material => &[Module::Color],

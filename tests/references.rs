@@ -96,6 +96,26 @@ fn agx_reference(rgb: [f64; 3], punchy: bool) -> [f64; 3] {
     columns(outset, s).map(|x| x.max(0.0).powf(2.2).clamp(0.0, 1.0))
 }
 
+/// Estevez and Kulla 2017's Charlie Λ as their paper tabulates it: ln Λ fitted by
+/// L(x) = a / (1 + b x^c) + d x + e at r = 0 and r = 1, mixed by (1 − r)² (r = α, floored at
+/// 0.045² as `d_charlie`), mirrored about x = 1/2.
+fn charlie_lambda(x: f64, alpha: f64) -> f64 {
+    let r = alpha.clamp(0.045 * 0.045, 1.0);
+    let t = (1.0 - r).powi(2);
+    let mix = |at_one: f64, at_zero: f64| at_one * (1.0 - t) + at_zero * t;
+    let l = |x: f64| {
+        mix(21.5473, 25.3245) / (1.0 + mix(3.82987, 3.32435) * x.powf(mix(0.19823, 0.16801)))
+            + mix(-1.97760, -1.27393) * x
+            + mix(-4.32054, -4.85967)
+    };
+    let x = x.clamp(0.0, 1.0);
+    if x < 0.5 {
+        l(x).exp()
+    } else {
+        (2.0 * l(0.5) - l(1.0 - x)).exp()
+    }
+}
+
 /// A complex number, for the conductor's reference.
 #[derive(Clone, Copy)]
 struct Complex(f64, f64);
@@ -287,6 +307,17 @@ fn references() -> Vec<(&'static str, Reference)> {
                 .iter()
                 .map(|b| b.clamp(0.0, 1e18) * (1.0 - c * e) + c * coat)
                 .collect()
+        }),
+        ("v_neubelt", |r, _| {
+            let (nv, nl) = (r[0].max(1e-18), r[1].max(1e-18));
+            vec![1.0 / (4.0 * (nl + nv - nl * nv))]
+        }),
+        ("lambda_sheen", |r, _| vec![charlie_lambda(r[0], r[1])]),
+        ("v_sheen_charlie", |r, _| {
+            let (nv, nl) = (r[0].max(1e-18), r[1].max(1e-18));
+            vec![
+                1.0 / ((1.0 + charlie_lambda(nv, r[2]) + charlie_lambda(nl, r[2])) * 4.0 * nv * nl),
+            ]
         }),
         ("diffuse_lambert", |r, _| {
             v3(r).iter().map(|a| a / PI).collect()

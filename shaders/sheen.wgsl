@@ -1,0 +1,43 @@
+// refshade sheen.wgsl: the visibility of the KHR_materials_sheen lobe (its distribution is
+// brdf.wgsl's d_charlie). Twin of src/sheen.rs; needs brdf.wgsl. alpha is (sheen roughness)^2.
+
+// Ashikhmin and Premoze's cloth visibility as Neubelt and Pettineo use it.
+// 1 / (4 (n·l + n·v − n·l n·v))  [Ashikhmin and Premože 2007; Neubelt and Pettineo 2013]
+// The denominator as n.l + n.v (1 - n.l): non-negative terms.
+fn v_neubelt(n_dot_v: f32, n_dot_l: f32) -> f32 {
+    let nv = clamp(n_dot_v, REFSHADE_COSINE_FLOOR, 1.0);
+    let nl = clamp(n_dot_l, REFSHADE_COSINE_FLOOR, 1.0);
+    return 1.0 / (4.0 * (nl + nv * (1.0 - nl)));
+}
+
+// Estevez and Kulla's L(x) = a / (1 + b x^c) + d x + e, coefficients interpolated between
+// their alpha = 1 and alpha = 0 fits by w = (1 - alpha)^2.
+fn refshade_charlie_l(x: f32, w: f32) -> f32 {
+    let a = 21.5473 + (25.3245 - 21.5473) * w;
+    let b = 3.82987 + (3.32435 - 3.82987) * w;
+    let c = 0.19823 + (0.16801 - 0.19823) * w;
+    let d = -1.97760 + (-1.27393 - -1.97760) * w;
+    let e = -4.32054 + (-4.85967 - -4.32054) * w;
+    return a / (1.0 + b * pow(x, c)) + d * x + e;
+}
+
+// The Charlie distribution's Smith Lambda, by Estevez and Kulla's fit.
+// exp(L(x)) if x < 1/2 else exp(2 L(1/2) − L(1 − x)), L(x) = a / (1 + b x^c) + d x + e  [Estevez and Kulla 2017, Production Friendly Microfacet Sheen BRDF]
+fn lambda_sheen(n_dot_x: f32, alpha: f32) -> f32 {
+    let x = saturate(n_dot_x);
+    let a = clamp(alpha, REFSHADE_MIN_SHADE_ROUGHNESS * REFSHADE_MIN_SHADE_ROUGHNESS, 1.0);
+    let w = (1.0 - a) * (1.0 - a);
+    if x < 0.5 {
+        return exp(refshade_charlie_l(x, w));
+    }
+    return exp(2.0 * refshade_charlie_l(0.5, w) - refshade_charlie_l(1.0 - x, w));
+}
+
+// The Charlie sheen visibility, Smith's height-correlated form with lambda_sheen.
+// 1 / ((1 + Λ(n·v) + Λ(n·l)) 4 n·v n·l)  [Estevez and Kulla 2017]
+fn v_sheen_charlie(n_dot_v: f32, n_dot_l: f32, alpha: f32) -> f32 {
+    let nv = clamp(n_dot_v, REFSHADE_COSINE_FLOOR, 1.0);
+    let nl = clamp(n_dot_l, REFSHADE_COSINE_FLOOR, 1.0);
+    let g_inverse = 1.0 + lambda_sheen(nv, alpha) + lambda_sheen(nl, alpha);
+    return 1.0 / (g_inverse * (4.0 * nv * nl));
+}
