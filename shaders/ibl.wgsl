@@ -195,3 +195,19 @@ fn diffuse_ibl(albedo: vec3<f32>, irradiance: vec3<f32>) -> vec3<f32> {
     let e = clamp(irradiance, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
     return saturate(albedo) * e * REFSHADE_FRAC_1_PI;
 }
+
+// Kulla and Conty's multiple-scattering lobe for direct light: what a single-scattering
+// lobe loses, given back diffusely, tinted by every further bounce's average Fresnel.
+// (1 − E(μ_o))(1 − E(μ_i)) / (π (1 − E_avg)) · F_avg² E_avg / (1 − F_avg (1 − E_avg))  [Kulla and Conty 2017, Revisiting Physically Based Shading at Imageworks]
+// E from the DFG term at f0 = 1 (scale + bias), E_avg its average; 1 - F_avg (1 - E_avg)
+// as (1 - F_avg) + F_avg E_avg, non-negative terms.
+fn kulla_conty_multiscatter(e_o: f32, e_i: f32, e_avg: f32, f_avg: vec3<f32>) -> vec3<f32> {
+    let eo = saturate(e_o);
+    let ei = saturate(e_i);
+    let ea = saturate(e_avg);
+    let lost_avg = max(1.0 - ea, 1e-6);
+    let white = (1.0 - eo) * (1.0 - ei) / (REFSHADE_PI * lost_avg);
+    let f = saturate(f_avg);
+    let tint = (f * f * ea) / max(vec3<f32>(1.0) - f + f * ea, vec3<f32>(1e-6));
+    return tint * white;
+}

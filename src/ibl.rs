@@ -321,4 +321,35 @@ catalogue! {
     pub fn diffuse_ibl<T: Real>(#[Reflectance] albedo: T::Vec3, #[Radiance] irradiance: T::Vec3) -> T::Vec3 {
         albedo.saturate() * radiance::<T>(irradiance) * T::FRAC_1_PI
     }
+
+    /// Kulla and Conty's multiple-scattering lobe for direct light, the energy a
+    /// single-scattering microfacet lobe loses, given back diffusely:
+    /// f_ms = (1 − E(μ_o))(1 − E(μ_i)) / (π (1 − E_avg)) · F_avg² E_avg / (1 − F_avg (1 − E_avg)),
+    /// with E(μ) the lobe's directional albedo at f0 = 1 (the DFG term's scale + bias at
+    /// μ = n·v and at μ = n·l), E_avg = 2 ∫ E(μ) μ dμ its average (a 1D table over roughness,
+    /// from the same rows), and F_avg the Fresnel term's hemispherical average
+    /// (f0 + (1 − f0)/21 for Schlick's). Added to the single-scattering BRDF, a white lobe
+    /// (F_avg = 1) reflects all it receives: ∫ f_ms μ_i dω_i = 1 − E(μ_o). The second factor
+    /// sums the energy of every further bounce, each through Fresnel.
+    ///
+    /// Both E, E_avg and F_avg are clamped to `[0, 1]`; 1 − E_avg and the tint's denominator
+    /// are floored at 1e-6 (a lobe that loses nothing, E = E_avg = 1, gives 0).
+    #[entry(formula = "(1 − E(μ_o))(1 − E(μ_i)) / (π (1 − E_avg)) · F_avg² E_avg / (1 − F_avg (1 − E_avg))",
+            source = "Kulla and Conty 2017, Revisiting Physically Based Shading at Imageworks", tolerance = Tolerance::ulp(16.0))]
+    #[inline]
+    pub fn kulla_conty_multiscatter<T: Real>(
+        #[Reflectance] e_o: T,
+        #[Reflectance] e_i: T,
+        #[Reflectance] e_avg: T,
+        #[Reflectance] f_avg: T::Vec3,
+    ) -> T::Vec3 {
+        let floor = T::lit(1e-6);
+        let (e_o, e_i, e_avg) = (e_o.saturate(), e_i.saturate(), e_avg.saturate());
+        let lost_avg = (T::ONE - e_avg).max(floor);
+        let white = (T::ONE - e_o) * (T::ONE - e_i) / (T::PI * lost_avg);
+        let f = f_avg.saturate();
+        // 1 − F_avg (1 − E_avg) = (1 − F_avg) + F_avg E_avg: non-negative terms.
+        let tint = (f * f * e_avg) / (T::Vec3::splat(T::ONE) - f + f * e_avg).map(|d| d.max(floor));
+        tint * white
+    }
 }

@@ -319,6 +319,14 @@ fn references() -> Vec<(&'static str, Reference)> {
                 1.0 / ((1.0 + charlie_lambda(nv, r[2]) + charlie_lambda(nl, r[2])) * 4.0 * nv * nl),
             ]
         }),
+        ("kulla_conty_multiscatter", |r, _| {
+            let (eo, ei, ea) = (r[0], r[1], r[2]);
+            let white = (1.0 - eo) * (1.0 - ei) / (PI * (1.0 - ea).max(1e-6));
+            r[3..6]
+                .iter()
+                .map(|f| f * f * ea / (1.0 - f * (1.0 - ea)).max(1e-6) * white)
+                .collect()
+        }),
         ("diffuse_lambert", |r, _| {
             v3(r).iter().map(|a| a / PI).collect()
         }),
