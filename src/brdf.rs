@@ -33,7 +33,7 @@ pub(crate) fn pow5<T: Real>(x: T) -> T {
 /// 1 − (1 − c)⁵ without the cancellation of the subtraction near c = 0:
 /// with y = 1 − c it is c (1 + y + y² + y³ + y⁴), a sum of non-negative terms.
 #[inline]
-fn one_minus_pow5_complement<T: Real>(c: T) -> T {
+pub(crate) fn one_minus_pow5_complement<T: Real>(c: T) -> T {
     let y = T::ONE - c;
     c * (T::ONE + y * (T::ONE + y * (T::ONE + y * (T::ONE + y))))
 }

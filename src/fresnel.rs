@@ -179,7 +179,7 @@ catalogue! {
 /// would. Where the two terms of the chosen form cancel (the critical angle, for η < 1), the
 /// result keeps an absolute error of a few parts in 2²⁴ of c², as in any `f32` evaluation.
 #[inline]
-fn eta_squared_less_sine_squared<T: Real>(e: T, c: T, s2: T) -> T {
+pub(crate) fn eta_squared_less_sine_squared<T: Real>(e: T, c: T, s2: T) -> T {
     if e * e < c * c {
         e * e - s2
     } else {

@@ -30,6 +30,7 @@ pub mod sheen;
 #[cfg(feature = "testing")]
 pub mod testing;
 pub mod tonemap;
+pub mod transmission;
 pub mod wgsl;
 pub mod wrapper;
 

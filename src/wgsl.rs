@@ -32,6 +32,10 @@ pub enum Module {
     Ibl,
     /// `normal.wgsl`: normal mapping.
     Normal,
+    /// `transmission.wgsl`: the refracted direction, the thin-walled transmission lobe and
+    /// volume attenuation (KHR_materials_transmission, KHR_materials_volume). Needs `brdf`,
+    /// `fresnel` and `normal`.
+    Transmission,
     /// `light.wgsl`: punctual lights, their falloffs and the light list. Needs `color` and
     /// `normal`.
     Light,
@@ -46,7 +50,7 @@ pub enum Module {
 
 impl Module {
     /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 13] = [
+    pub const ALL: [Module; 14] = [
         Module::Color,
         Module::Tonemap,
         Module::Brdf,
@@ -56,6 +60,7 @@ impl Module {
         Module::Sheen,
         Module::Ibl,
         Module::Normal,
+        Module::Transmission,
         Module::Light,
         Module::Material,
         Module::Shade,
@@ -72,6 +77,7 @@ impl Module {
             Module::Anisotropy => "anisotropy",
             Module::Clearcoat => "clearcoat",
             Module::Sheen => "sheen",
+            Module::Transmission => "transmission",
             Module::Ibl => "ibl",
             Module::Normal => "normal",
             Module::Light => "light",
@@ -91,6 +97,7 @@ impl Module {
             Module::Anisotropy => include_str!("../shaders/anisotropy.wgsl"),
             Module::Clearcoat => include_str!("../shaders/clearcoat.wgsl"),
             Module::Sheen => include_str!("../shaders/sheen.wgsl"),
+            Module::Transmission => include_str!("../shaders/transmission.wgsl"),
             Module::Ibl => include_str!("../shaders/ibl.wgsl"),
             Module::Normal => include_str!("../shaders/normal.wgsl"),
             Module::Light => include_str!("../shaders/light.wgsl"),
@@ -107,6 +114,7 @@ impl Module {
             Module::Fresnel | Module::Anisotropy | Module::Clearcoat | Module::Sheen => {
                 &[Module::Brdf]
             }
+            Module::Transmission => &[Module::Brdf, Module::Fresnel, Module::Normal],
             Module::Ibl => &[Module::Brdf, Module::Anisotropy],
             Module::Light => &[Module::Color, Module::Normal],
             Module::Material => &[Module::Color],

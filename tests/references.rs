@@ -327,6 +327,54 @@ fn references() -> Vec<(&'static str, Reference)> {
                 .map(|f| f * f * ea / (1.0 - f * (1.0 - ea)).max(1e-6) * white)
                 .collect()
         }),
+        ("refraction_direction", |r, _| {
+            // The vector form of Snell's law (as GLSL's refract writes it), for the incident
+            // direction −v and the index ratio 1/η.
+            let unit = |x: DVec3, fallback: DVec3| {
+                let l2 = x.length_squared();
+                if l2 > 0.0 && l2.is_finite() {
+                    x / l2.sqrt()
+                } else {
+                    fallback
+                }
+            };
+            let n = unit(DVec3::new(r[3], r[4], r[5]), DVec3::Z);
+            let v = unit(DVec3::new(r[0], r[1], r[2]), n);
+            let c = n.dot(v).clamp(0.0, 1.0);
+            let i = 1.0 / r[6].clamp(1e-4, 1e4);
+            let k = 1.0 - i * i * (1.0 - c * c);
+            if k < 0.0 {
+                return vec![0.0; 3];
+            }
+            let t = -i * v + (i * c - k.sqrt()) * n;
+            (t / t.length()).to_array().to_vec()
+        }),
+        ("specular_transmission_thin", |r, _| {
+            let (nv, nl, nh, vh) = (r[6].max(1e-4), r[7], r[8], r[9]);
+            let rough = r[10].clamp(0.045, 1.0);
+            let alpha = rough * rough * (2.0 * (r[11].clamp(1.0, 1e4) - 1.0)).clamp(0.0, 1.0);
+            let lobe = d_ggx(nh, alpha.max(1e-8)) * v_correlated(nv, nl.max(1e-18), alpha);
+            (0..3)
+                .map(|c| (1.0 - schlick(r[3 + c], 1.0, vh)) * r[c] * lobe)
+                .collect()
+        }),
+        ("volume_attenuation", |r, _| {
+            // Beer-Lambert as KHR_materials_volume writes it: σ = −ln(c) / d_att, T = e^(−σ d).
+            let (d_att, d) = (r[3].max(f32::MIN_POSITIVE as f64), r[4].max(0.0));
+            v3(r)
+                .iter()
+                .map(|c| {
+                    if d == 0.0 {
+                        1.0
+                    } else if *c <= 0.0 {
+                        0.0
+                    } else {
+                        let sigma = -c.min(1.0).ln() / d_att;
+                        (-sigma * d).exp()
+                    }
+                })
+                .collect()
+        }),
         ("diffuse_lambert", |r, _| {
             v3(r).iter().map(|a| a / PI).collect()
         }),
