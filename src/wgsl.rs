@@ -7,129 +7,83 @@
 //! constants carry a `refshade_` / `REFSHADE_` prefix so that they do not collide with the
 //! host renderer's own names.
 
-/// One shader module, `shaders/<name>.wgsl`, twin of `src/<name>.rs`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Module {
+/// Declares [`Module`] from one list: each module's documentation, variant, name (which fixes
+/// `shaders/<name>.wgsl`) and direct dependencies, in an order where each follows its
+/// dependencies. The enum, [`Module::ALL`], the names, the sources and the dependencies are
+/// derived from it, so a new module is one entry here (and its `catalogue!` block's part in
+/// `catalogue::PARTS`).
+macro_rules! modules {
+    ($( $(#[$doc:meta])* $variant:ident = $name:literal needs [$($dep:ident),*] ),+ $(,)?) => {
+        /// One shader module, `shaders/<name>.wgsl`, twin of `src/<name>.rs`.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum Module {
+            $( $(#[$doc])* $variant ),+
+        }
+
+        impl Module {
+            /// Every module, in an order where each follows its dependencies.
+            pub const ALL: [Module; [$($name),+].len()] = [$(Module::$variant),+];
+
+            /// The module's name, as in `shaders/<name>.wgsl`.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $( Module::$variant => $name ),+
+                }
+            }
+
+            /// The module's WGSL source, alone (see [`Module::dependencies`]).
+            pub fn source(self) -> &'static str {
+                match self {
+                    $( Module::$variant => include_str!(concat!("../shaders/", $name, ".wgsl")) ),+
+                }
+            }
+
+            /// The modules whose functions this one calls, directly.
+            pub fn dependencies(self) -> &'static [Module] {
+                match self {
+                    $( Module::$variant => &[$(Module::$dep),*] ),+
+                }
+            }
+        }
+    };
+}
+
+modules! {
     /// `color.wgsl`: gamma and sRGB transfer functions.
-    Color,
+    Color = "color" needs [],
     /// `tonemap.wgsl`: tone mapping operators.
-    Tonemap,
+    Tonemap = "tonemap" needs [],
     /// `brdf.wgsl`: microfacet and diffuse BRDF terms.
-    Brdf,
+    Brdf = "brdf" needs [],
     /// `fresnel.wgsl`: f0 from an index of refraction, the exact dielectric and conductor
-    /// Fresnel equations and the F82-tint model. Needs `brdf`.
-    Fresnel,
-    /// `anisotropy.wgsl`: anisotropic GGX and its visibility (KHR_materials_anisotropy).
-    /// Needs `brdf`.
-    Anisotropy,
+    /// Fresnel equations and the F82-tint model.
+    Fresnel = "fresnel" needs [Brdf],
+    /// `anisotropy.wgsl`: anisotropic GGX, its visibility and its visible-normal sampler
+    /// (KHR_materials_anisotropy).
+    Anisotropy = "anisotropy" needs [Brdf],
     /// `clearcoat.wgsl`: the clear coat's lobe, its visibility and its layering
-    /// (KHR_materials_clearcoat). Needs `brdf`.
-    Clearcoat,
-    /// `sheen.wgsl`: the sheen lobe's visibility terms (KHR_materials_sheen). Needs `brdf`.
-    Sheen,
-    /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers. Needs `brdf`
-    /// and `anisotropy` (its visible-normal sampler).
-    Ibl,
+    /// (KHR_materials_clearcoat).
+    Clearcoat = "clearcoat" needs [Brdf],
+    /// `sheen.wgsl`: the sheen lobe's visibility terms (KHR_materials_sheen).
+    Sheen = "sheen" needs [Brdf],
+    /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers.
+    Ibl = "ibl" needs [Brdf, Anisotropy],
     /// `normal.wgsl`: normal mapping.
-    Normal,
+    Normal = "normal" needs [],
     /// `transmission.wgsl`: the refracted direction, the thin-walled transmission lobe and
-    /// volume attenuation (KHR_materials_transmission, KHR_materials_volume). Needs `brdf`,
-    /// `fresnel` and `normal`.
-    Transmission,
-    /// `light.wgsl`: punctual lights, their falloffs and the light list. Needs `color` and
-    /// `normal`.
-    Light,
-    /// `material.wgsl`: material factors, texels and the linear surface. Needs `color`.
-    Material,
+    /// volume attenuation (KHR_materials_transmission, KHR_materials_volume).
+    Transmission = "transmission" needs [Brdf, Fresnel, Normal],
+    /// `light.wgsl`: punctual lights, their falloffs and the light list.
+    Light = "light" needs [Color, Normal],
+    /// `material.wgsl`: material factors, texels and the linear surface.
+    Material = "material" needs [Color],
     /// `shade.wgsl`: the per-fragment model, indirect + direct + emission, tone mapped.
-    /// Needs every module above.
-    Shade,
+    Shade = "shade" needs [Color, Tonemap, Brdf, Ibl, Normal, Light, Material],
     /// `blend.wgsl`: the blend equations of alpha compositing.
-    Blend,
+    Blend = "blend" needs [],
 }
 
 impl Module {
-    /// Every module, in an order where each follows its dependencies.
-    pub const ALL: [Module; 14] = [
-        Module::Color,
-        Module::Tonemap,
-        Module::Brdf,
-        Module::Fresnel,
-        Module::Anisotropy,
-        Module::Clearcoat,
-        Module::Sheen,
-        Module::Ibl,
-        Module::Normal,
-        Module::Transmission,
-        Module::Light,
-        Module::Material,
-        Module::Shade,
-        Module::Blend,
-    ];
-
-    /// The module's name, as in `shaders/<name>.wgsl`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Module::Color => "color",
-            Module::Tonemap => "tonemap",
-            Module::Brdf => "brdf",
-            Module::Fresnel => "fresnel",
-            Module::Anisotropy => "anisotropy",
-            Module::Clearcoat => "clearcoat",
-            Module::Sheen => "sheen",
-            Module::Transmission => "transmission",
-            Module::Ibl => "ibl",
-            Module::Normal => "normal",
-            Module::Light => "light",
-            Module::Material => "material",
-            Module::Shade => "shade",
-            Module::Blend => "blend",
-        }
-    }
-
-    /// The module's WGSL source, alone (see [`Module::dependencies`]).
-    pub fn source(self) -> &'static str {
-        match self {
-            Module::Color => include_str!("../shaders/color.wgsl"),
-            Module::Tonemap => include_str!("../shaders/tonemap.wgsl"),
-            Module::Brdf => include_str!("../shaders/brdf.wgsl"),
-            Module::Fresnel => include_str!("../shaders/fresnel.wgsl"),
-            Module::Anisotropy => include_str!("../shaders/anisotropy.wgsl"),
-            Module::Clearcoat => include_str!("../shaders/clearcoat.wgsl"),
-            Module::Sheen => include_str!("../shaders/sheen.wgsl"),
-            Module::Transmission => include_str!("../shaders/transmission.wgsl"),
-            Module::Ibl => include_str!("../shaders/ibl.wgsl"),
-            Module::Normal => include_str!("../shaders/normal.wgsl"),
-            Module::Light => include_str!("../shaders/light.wgsl"),
-            Module::Material => include_str!("../shaders/material.wgsl"),
-            Module::Shade => include_str!("../shaders/shade.wgsl"),
-            Module::Blend => include_str!("../shaders/blend.wgsl"),
-        }
-    }
-
-    /// The modules whose functions this one calls, directly.
-    pub fn dependencies(self) -> &'static [Module] {
-        match self {
-            Module::Color | Module::Tonemap | Module::Brdf | Module::Normal | Module::Blend => &[],
-            Module::Fresnel | Module::Anisotropy | Module::Clearcoat | Module::Sheen => {
-                &[Module::Brdf]
-            }
-            Module::Transmission => &[Module::Brdf, Module::Fresnel, Module::Normal],
-            Module::Ibl => &[Module::Brdf, Module::Anisotropy],
-            Module::Light => &[Module::Color, Module::Normal],
-            Module::Material => &[Module::Color],
-            Module::Shade => &[
-                Module::Color,
-                Module::Tonemap,
-                Module::Brdf,
-                Module::Ibl,
-                Module::Normal,
-                Module::Light,
-                Module::Material,
-            ],
-        }
-    }
-
     /// The module by its name, if there is one.
     pub fn from_name(name: &str) -> Option<Module> {
         Module::ALL.into_iter().find(|m| m.name() == name)
