@@ -7,44 +7,24 @@ use approx::assert_relative_eq;
 use glam::DVec3;
 use refshade::anisotropy::*;
 use refshade::brdf::{d_ggx, v_smith_ggx_correlated};
+use refshade::quadrature::gauss_legendre;
 use refshade::{Alpha, Roughness};
-
-/// 8-point Gauss-Legendre nodes and weights on [-1, 1].
-const GL_X: [f64; 8] = [
-    -0.960_289_856_497_536,
-    -0.796_666_477_413_627,
-    -0.525_532_409_916_329,
-    -0.183_434_642_495_650,
-    0.183_434_642_495_650,
-    0.525_532_409_916_329,
-    0.796_666_477_413_627,
-    0.960_289_856_497_536,
-];
-const GL_W: [f64; 8] = [
-    0.101_228_536_290_376,
-    0.222_381_034_453_374,
-    0.313_706_645_877_887,
-    0.362_683_783_378_362,
-    0.362_683_783_378_362,
-    0.313_706_645_877_887,
-    0.222_381_034_453_374,
-    0.101_228_536_290_376,
-];
 
 /// ∫ f(h) dω over the hemisphere, with tan θ = a tan u (u ∈ [0, π/2)) so that a lobe of
 /// width a is resolved, and φ in panels.
 fn hemisphere(a: f64, f: impl Fn(DVec3) -> f64) -> f64 {
     let (nu, nphi) = (96, 128);
     let half_pi = std::f64::consts::FRAC_PI_2;
+    let rule = gauss_legendre(8);
     let mut sum = 0.0;
     for i in 0..nu {
-        for (x, w) in GL_X.iter().zip(GL_W) {
+        for &(x, w) in &rule {
             let u = (i as f64 + 0.5 + 0.5 * x) * half_pi / nu as f64;
             let du = 0.5 * w * half_pi / nu as f64;
             let theta = (a * u.tan()).atan();
             let dtheta = a / (u.cos().powi(2) + (a * u.sin()).powi(2));
             for j in 0..nphi {
-                for (y, wy) in GL_X.iter().zip(GL_W) {
+                for &(y, wy) in &rule {
                     let phi = (j as f64 + 0.5 + 0.5 * y) * 4.0 * half_pi / nphi as f64;
                     let dphi = 0.5 * wy * 4.0 * half_pi / nphi as f64;
                     let h = DVec3::new(

@@ -10,6 +10,7 @@ use glam::DVec3;
 use proptest::prelude::*;
 use refshade::brdf::fresnel_schlick;
 use refshade::fresnel::*;
+use refshade::quadrature::{gauss_legendre, integrate_panels};
 
 fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
@@ -146,34 +147,11 @@ proptest! {
     }
 }
 
-/// The cosine-weighted average 2 ∫ F(μ) μ dμ by Gauss-Legendre quadrature on 64 panels.
+/// The cosine-weighted average 2 ∫ F(μ) μ dμ by 5-point Gauss-Legendre quadrature on 64
+/// panels.
 fn hemispherical_average(f: impl Fn(f64) -> f64) -> f64 {
-    // 5-point Gauss-Legendre nodes and weights on [-1, 1].
-    const X: [f64; 5] = [
-        0.0,
-        0.538_469_310_105_683,
-        -0.538_469_310_105_683,
-        0.906_179_845_938_664,
-        -0.906_179_845_938_664,
-    ];
-    const W: [f64; 5] = [
-        0.568_888_888_888_889,
-        0.478_628_670_499_366,
-        0.478_628_670_499_366,
-        0.236_926_885_056_189,
-        0.236_926_885_056_189,
-    ];
-    let panels = 64;
-    let h = 1.0 / panels as f64;
-    let mut sum = 0.0;
-    for p in 0..panels {
-        let mid = (p as f64 + 0.5) * h;
-        for (x, w) in X.iter().zip(W) {
-            let mu = mid + 0.5 * h * x;
-            sum += 0.5 * h * w * 2.0 * f(mu) * mu;
-        }
-    }
-    sum
+    let breaks: Vec<f64> = (0..=64).map(|p| p as f64 / 64.0).collect();
+    integrate_panels(&breaks, &gauss_legendre(5), |mu| 2.0 * f(mu) * mu)
 }
 
 #[test]
