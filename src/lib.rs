@@ -14,6 +14,7 @@ pub mod fresnel;
 pub mod gpu;
 pub mod ibl;
 pub mod inputs;
+pub mod iridescence;
 pub mod light;
 pub mod limits;
 pub mod lut;

@@ -73,6 +73,9 @@ modules! {
     /// `transmission.wgsl`: the refracted direction, the thin-walled transmission lobe and
     /// volume attenuation (KHR_materials_transmission, KHR_materials_volume).
     Transmission = "transmission" needs [Brdf, Fresnel, Normal],
+    /// `iridescence.wgsl`: the thin-film Fresnel of KHR_materials_iridescence and its
+    /// spectral sensitivity.
+    Iridescence = "iridescence" needs [Brdf, Fresnel],
     /// `light.wgsl`: punctual lights, their falloffs and the light list.
     Light = "light" needs [Color, Normal],
     /// `material.wgsl`: material factors, texels and the linear surface.

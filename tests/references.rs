@@ -7,7 +7,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use common::{d_ggx, dfg_quadrature, g1_schlick, lambda_ggx, schlick, v_correlated};
+use common::{d_ggx, dfg_quadrature, g1_schlick, lambda_ggx, schlick, v_correlated, Complex};
 use glam::DVec3;
 use refshade::catalogue::{self, Inputs, CATALOGUE};
 use refshade::inputs;
@@ -116,30 +116,6 @@ fn charlie_lambda(x: f64, alpha: f64) -> f64 {
     }
 }
 
-/// A complex number, for the conductor's reference.
-#[derive(Clone, Copy)]
-struct Complex(f64, f64);
-
-impl Complex {
-    fn add(self, o: Complex) -> Complex {
-        Complex(self.0 + o.0, self.1 + o.1)
-    }
-    fn sub(self, o: Complex) -> Complex {
-        Complex(self.0 - o.0, self.1 - o.1)
-    }
-    fn mul(self, o: Complex) -> Complex {
-        Complex(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
-    }
-    fn norm2(self) -> f64 {
-        self.0 * self.0 + self.1 * self.1
-    }
-    /// The principal square root, by polar form.
-    fn sqrt(self) -> Complex {
-        let (r, phi) = (self.norm2().sqrt(), self.1.atan2(self.0));
-        Complex(r.sqrt() * (phi / 2.0).cos(), r.sqrt() * (phi / 2.0).sin())
-    }
-}
-
 /// The Fresnel equations with a complex index n = η + i k: w = n cos θ_t = √(n² − sin² θ_i)
 /// on the branch with Re w ≥ 0 (a wave that decays into the metal), r_s = (c − w)/(c + w),
 /// r_p = (n² c − w)/(n² c + w), F = (|r_s|² + |r_p|²) / 2.
@@ -155,6 +131,78 @@ fn conductor_by_complex_snell(c: f64, eta: f64, k: f64) -> f64 {
         return 0.0; // n = 1 at grazing incidence: no interface (documented)
     }
     0.5 * (s_num.norm2() / s_den.norm2() + p_num.norm2() / p_den.norm2())
+}
+
+/// KHR_materials_iridescence's `evalSensitivity` as the extension prints it: the phase
+/// 2π · OPD · 1e-9, each Gaussian val √(2π var) cos(pos · phase + shift) e^(−phase² var),
+/// the second x̄ lobe added to X, XYZ over 1.0685e-7, then the XYZ to Rec. 709 matrix
+/// (GLSL's columns read as columns). OPD clamped to [0, 4e10], shifts to [0, 8π].
+fn film_sensitivity(opd: f64, shift: [f64; 3]) -> [f64; 3] {
+    let phase = 2.0 * PI * opd.clamp(0.0, 4e10) * 1.0e-9;
+    let shift = shift.map(|s| s.clamp(0.0, 8.0 * PI));
+    let gauss = |val: f64, pos: f64, var: f64, shift: f64| {
+        val * (2.0 * PI * var).sqrt() * (pos * phase + shift).cos() * (-phase * phase * var).exp()
+    };
+    let mut xyz = [
+        gauss(5.4856e-13, 1.6810e+06, 4.3278e+09, shift[0]),
+        gauss(4.4201e-13, 1.7953e+06, 9.3046e+09, shift[1]),
+        gauss(5.2481e-13, 2.2084e+06, 6.6121e+09, shift[2]),
+    ];
+    xyz[0] += gauss(9.7470e-14, 2.2399e+06, 4.5282e+09, shift[0]);
+    let xyz = xyz.map(|c| c / 1.0685e-7);
+    let columns = [
+        [3.2404542, -0.9692660, 0.0556434],
+        [-1.5371385, 1.8760108, -0.2040259],
+        [-0.4985314, 0.0415560, 1.0572252],
+    ];
+    [0, 1, 2].map(|row| (0..3).map(|k| columns[k][row] * xyz[k]).sum())
+}
+
+/// KHR_materials_iridescence's `iridescent_fresnel` step by step, as its appendix writes
+/// it: Snell's law into the film, Schlick at both interfaces, phases 0 or π, the compound
+/// terms and the first two orders; with the clamps refshade documents (cosine to [0, 1],
+/// indices to [1, 1e4], thickness to [0, 1e6], base f0 to [0, 0.9999] in place of + 1e-4).
+fn iridescent_fresnel(
+    c1: f64,
+    outside: f64,
+    film: f64,
+    thickness: f64,
+    base_f0: [f64; 3],
+) -> [f64; 3] {
+    let c1 = c1.clamp(0.0, 1.0);
+    let (n1, n2) = (outside.clamp(1.0, 1e4), film.clamp(1.0, 1e4));
+    let d = thickness.clamp(0.0, 1e6);
+    let sin2_sq = (n1 / n2).powi(2) * (1.0 - c1 * c1);
+    let cos2_sq = 1.0 - sin2_sq;
+    if cos2_sq < 0.0 {
+        return [1.0; 3];
+    }
+    let c2 = cos2_sq.sqrt();
+    let ior_to_f0 = |t: f64, i: f64| ((t - i) / (t + i)).powi(2);
+    let r12 = schlick(ior_to_f0(n2, n1), 1.0, c1);
+    let t121 = 1.0 - r12;
+    let phi12 = if n2 < n1 { PI } else { 0.0 };
+    let phi21 = PI - phi12;
+    let opd = 2.0 * n2 * d * c2;
+    let mut r23 = [0.0; 3];
+    let mut phi = [0.0; 3];
+    for c in 0..3 {
+        let sqrt_f0 = base_f0[c].clamp(0.0, 0.9999).sqrt();
+        let base_ior = (1.0 + sqrt_f0) / (1.0 - sqrt_f0);
+        r23[c] = schlick(ior_to_f0(base_ior, n2), 1.0, c2);
+        phi[c] = phi21 + if base_ior < n2 { PI } else { 0.0 };
+    }
+    let s1 = film_sensitivity(opd, phi);
+    let s2 = film_sensitivity(2.0 * opd, phi.map(|p| 2.0 * p));
+    [0, 1, 2].map(|c| {
+        let r123 = (r12 * r23[c]).clamp(1e-5, 0.9999);
+        let rs = t121 * t121 * r23[c] / (1.0 - r123);
+        let c0 = r12 + rs;
+        let cm1 = (rs - t121) * r123.sqrt();
+        let cm2 = cm1 * r123.sqrt();
+        // The extension's max(I, 0), and refshade's documented cap at 1.
+        (c0 + cm1 * 2.0 * s1[c] + cm2 * 2.0 * s2[c]).clamp(0.0, 1.0)
+    })
 }
 
 fn rows(m: [[f64; 3]; 3], c: [f64; 3]) -> [f64; 3] {
@@ -374,6 +422,12 @@ fn references() -> Vec<(&'static str, Reference)> {
                     }
                 })
                 .collect()
+        }),
+        ("iridescence_sensitivity", |r, _| {
+            film_sensitivity(r[0], [r[1], r[2], r[3]]).to_vec()
+        }),
+        ("fresnel_iridescence", |r, _| {
+            iridescent_fresnel(r[0], r[1], r[2], r[3], [r[4], r[5], r[6]]).to_vec()
         }),
         ("diffuse_lambert", |r, _| {
             v3(r).iter().map(|a| a / PI).collect()

@@ -103,6 +103,13 @@ pub enum Domain {
     /// A non-negative factor or colour that may pass 1 (KHR_materials_specular's colour),
     /// `[0, ∞)`; measured over `[0, 8]`.
     Factor,
+    /// A length in nanometres, a thin film's thickness or an optical path difference,
+    /// `[0, ∞)`; measured over `[0, 2400]` (KHR_materials_iridescence's default range is
+    /// 100 to 400 nm; past a few micrometres the film's colours have averaged away).
+    Nanometres,
+    /// A phase shift in radians, `[0, ∞)`; measured over `[0, 4π]` (two reflections' shifts
+    /// of 0 or π each, doubled for the second order).
+    Phase,
     /// A sample index, any `u32`.
     SampleIndex,
     /// A sample count, `[1, 2²⁴]`.
@@ -131,6 +138,8 @@ impl Domain {
             Domain::RelativeIor => (0.05, 5.0),
             Domain::Extinction => (0.0, 10.0),
             Domain::Factor => (0.0, 8.0),
+            Domain::Nanometres => (0.0, 2400.0),
+            Domain::Phase => (0.0, 4.0 * core::f64::consts::PI),
             Domain::Radiance => (0.0, 64.0),
             Domain::WhitePoint => (0.5, 16.0),
             Domain::SampleIndex => (0.0, 4096.0),
@@ -178,6 +187,14 @@ impl Domain {
             Domain::Extinction => &[0.0, 1e-3, 1.0, 3.5, 10.0],
             // 25 times glass's f0 of 0.04 is 1, where the specular colour's min(·, 1) binds.
             Domain::Factor => &[0.0, 1.0, 8.0],
+            // 100 and 400 bound the extension's default thickness range.
+            Domain::Nanometres => &[0.0, 1e-3, 100.0, 400.0, 1200.0, 2400.0],
+            Domain::Phase => &[
+                0.0,
+                core::f64::consts::PI,
+                2.0 * core::f64::consts::PI,
+                4.0 * core::f64::consts::PI,
+            ],
             Domain::SampleIndex => &[0.0, 1.0, 4095.0],
             // The default 1,024, non-powers of two, and past lavapipe's 65,535 loop iterations.
             Domain::SampleCount => &[1.0, 2.0, 3.0, 100.0, 1000.0, 1024.0, 4096.0, 100_000.0],
@@ -258,6 +275,8 @@ impl Domain {
             Domain::RelativeIor => "ior ratio > 0",
             Domain::Extinction => "k >= 0",
             Domain::Factor => "factor >= 0",
+            Domain::Nanometres => "nm >= 0",
+            Domain::Phase => "radians",
             Domain::SampleIndex => "index",
             Domain::SampleCount => "count",
             Domain::Choice(_) => "choice",

@@ -229,6 +229,7 @@ const PARTS: &[&[Entry]] = &[
     crate::clearcoat::Declared::<f64>::ENTRIES,
     crate::sheen::Declared::<f64>::ENTRIES,
     crate::transmission::Declared::<f64>::ENTRIES,
+    crate::iridescence::Declared::<f64>::ENTRIES,
     crate::color::Declared::<f64>::ENTRIES,
     crate::tonemap::Declared::<f64>::ENTRIES,
     crate::ibl::Declared::<f64>::ENTRIES,

@@ -157,3 +157,50 @@ pub mod strategies {
         (unit(), unit(), unit()).prop_map(|(r, g, b)| DVec3::new(r, g, b))
     }
 }
+
+/// A complex number, for the references with complex indices (a conductor's n + ik, waves
+/// that decay past a critical angle) and the thin film's transfer matrix.
+#[derive(Clone, Copy, Debug)]
+pub struct Complex(pub f64, pub f64);
+
+impl Complex {
+    pub fn re(x: f64) -> Complex {
+        Complex(x, 0.0)
+    }
+    pub fn i() -> Complex {
+        Complex(0.0, 1.0)
+    }
+    pub fn add(self, o: Complex) -> Complex {
+        Complex(self.0 + o.0, self.1 + o.1)
+    }
+    pub fn sub(self, o: Complex) -> Complex {
+        Complex(self.0 - o.0, self.1 - o.1)
+    }
+    pub fn mul(self, o: Complex) -> Complex {
+        Complex(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+    pub fn div(self, o: Complex) -> Complex {
+        let d = o.norm2();
+        Complex(
+            (self.0 * o.0 + self.1 * o.1) / d,
+            (self.1 * o.0 - self.0 * o.1) / d,
+        )
+    }
+    pub fn norm2(self) -> f64 {
+        self.0 * self.0 + self.1 * self.1
+    }
+    /// The principal square root, by half angles: Re ≥ 0, and Im ≥ 0 on the negative real
+    /// axis (a wave that decays into its medium).
+    pub fn sqrt(self) -> Complex {
+        let r = self.norm2().sqrt();
+        let re = ((r + self.0) / 2.0).max(0.0).sqrt();
+        let im = ((r - self.0) / 2.0).max(0.0).sqrt();
+        Complex(re, if self.1 < 0.0 { -im } else { im })
+    }
+    pub fn cos(self) -> Complex {
+        Complex(self.0.cos() * self.1.cosh(), -self.0.sin() * self.1.sinh())
+    }
+    pub fn sin(self) -> Complex {
+        Complex(self.0.sin() * self.1.cosh(), self.0.cos() * self.1.sinh())
+    }
+}
