@@ -1,6 +1,6 @@
 //! Benchmarks of the bakers: `cargo bench --bench bake`.
 //!
-//! The DFG LUT (32², 128² and 512² by quadrature and by Monte Carlo at the default samples,
+//! The sheen albedo table (32² and 64², by quadrature), the DFG LUT (32², 128² and 512² by quadrature and by Monte Carlo at the default samples,
 //! both models, each with its measured max error) and the prefilter (128- and 256-texel
 //! cubes, six levels, by convolution; 256 importance-sampled), and the ratio of the time
 //! taken to an arithmetic floor: evaluations × counted operations per evaluation over the
@@ -18,7 +18,7 @@ use refshade::env::{self, PrefilterMethod, Source, PREFILTER_DEFAULT_SAMPLES};
 use refshade::ibl::DfgModel;
 use refshade::lut::audit::AUDIT_ORDER;
 use refshade::lut::{
-    dfg_quadrature, dfg_quadrature_nodes, DfgLut, LutMethod, LUT_DEFAULT_SAMPLES,
+    dfg_quadrature, dfg_quadrature_nodes, DfgLut, LutMethod, SheenLut, LUT_DEFAULT_SAMPLES,
     LUT_QUADRATURE_ORDER,
 };
 
@@ -110,6 +110,24 @@ fn main() {
         peak / 1e9,
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+    for size in [32, 64] {
+        // The sheen albedo table, median of three bakes.
+        let mut times = Vec::new();
+        let mut lut = None;
+        for _ in 0..3 {
+            let start = Instant::now();
+            lut = Some(SheenLut::bake(size, &|_| {}).unwrap());
+            times.push(start.elapsed().as_secs_f64());
+        }
+        times.sort_by(f64::total_cmp);
+        let lut = lut.expect("one bake at least");
+        let estimated = lut.estimated_error.iter().copied().fold(0.0, f64::max);
+        println!(
+            "sheen albedo table {size}x{size} by quadrature: {:.3} s, {estimated:.1e} estimated error",
+            times[1]
+        );
+        black_box(lut);
+    }
     for &model in DfgModel::ALL {
         let mut quadrature = Vec::new();
         for size in [32, 128, 512] {

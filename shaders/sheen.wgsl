@@ -41,3 +41,14 @@ fn v_sheen_charlie(n_dot_v: f32, n_dot_l: f32, alpha: f32) -> f32 {
     let g_inverse = 1.0 + lambda_sheen(nv, alpha) + lambda_sheen(nl, alpha);
     return 1.0 / (g_inverse * (4.0 * nv * nl));
 }
+
+// KHR_materials_sheen's scaling of the layer beneath: E from the sheen albedo table at
+// dfg_lut_uv(n.x, sheen roughness); for image-based light pass E(n.v) twice.
+// clamp(min(1 − max(c) E(n·v), 1 − max(c) E(n·l)), 0, 1)  [Khronos KHR_materials_sheen (albedo scaling)]
+// min(1 - m a, 1 - m b) is 1 - m max(a, b), m >= 0.
+fn sheen_albedo_scaling(sheen_color: vec3<f32>, albedo_v: f32, albedo_l: f32) -> f32 {
+    let c = saturate(sheen_color);
+    let m = max(c.x, max(c.y, c.z));
+    let e = max(max(albedo_v, 0.0), max(albedo_l, 0.0));
+    return saturate(1.0 - m * e);
+}

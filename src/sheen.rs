@@ -7,7 +7,7 @@
 
 use crate::brdf::{COSINE_FLOOR, MIN_SHADE_ROUGHNESS};
 use crate::catalogue::declare::catalogue;
-use crate::real::{Alpha, Real};
+use crate::real::{Alpha, Real, Vector3};
 
 /// Estevez and Kulla's fit L(x) = a / (1 + b x^c) + d x + e of the Charlie ln Λ, its five
 /// coefficients at α = 1 (first) and α = 0 (second), interpolated by (1 − α)².
@@ -93,5 +93,27 @@ catalogue! {
         let nl = n_dot_l.clamp_to(floor, T::ONE);
         let g_inverse = T::ONE + lambda_sheen(nv, alpha) + lambda_sheen(nl, alpha);
         T::ONE / (g_inverse * (T::lit(4.0) * nv * nl))
+    }
+
+    /// KHR_materials_sheen's scaling of the layer beneath the sheen, for light from l seen
+    /// from v: min(1 − max(c) E(n·v), 1 − max(c) E(n·l)), with c the sheen colour and E the
+    /// sheen lobe's directional albedo (`lut::SheenLut`, read at `dfg_lut_uv(n·x, r)`). For
+    /// image-based light pass E(n·v) twice.
+    ///
+    /// c is clamped to `[0, 1]` per channel, each E to `[0, ∞)`, the result to `[0, 1]`:
+    /// where the lobe itself reflects more than it receives (E > 1 at low sheen roughness
+    /// and grazing views, with Estevez and Kulla's Λ) nothing is left beneath it.
+    #[entry(formula = "clamp(min(1 − max(c) E(n·v), 1 − max(c) E(n·l)), 0, 1)",
+            source = "Khronos KHR_materials_sheen (albedo scaling)", tolerance = Tolerance::new(2.0, 1.2e-7))]
+    #[inline]
+    pub fn sheen_albedo_scaling<T: Real>(
+        #[Reflectance] sheen_color: T::Vec3,
+        #[Factor] albedo_v: T,
+        #[Factor] albedo_l: T,
+    ) -> T {
+        let c = sheen_color.saturate();
+        let m = c.x().max(c.y()).max(c.z());
+        let e = albedo_v.max(T::ZERO).max(albedo_l.max(T::ZERO));
+        (T::ONE - m * e).saturate()
     }
 }

@@ -423,6 +423,12 @@ fn references() -> Vec<(&'static str, Reference)> {
                 })
                 .collect()
         }),
+        ("sheen_albedo_scaling", |r, _| {
+            // glTF's min(1 − max3(c) E(n·v), 1 − max3(c) E(n·l)), clamped (documented).
+            let m = v3(r).iter().map(|c| c.clamp(0.0, 1.0)).fold(0.0, f64::max);
+            let (ev, el) = (r[3].max(0.0), r[4].max(0.0));
+            vec![(1.0 - m * ev).min(1.0 - m * el).clamp(0.0, 1.0)]
+        }),
         ("iridescence_sensitivity", |r, _| {
             film_sensitivity(r[0], [r[1], r[2], r[3]]).to_vec()
         }),

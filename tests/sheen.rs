@@ -145,3 +145,99 @@ fn charlie_lambda_fit_against_its_definition() {
         assert!(smooth < 0.2, "{smooth}");
     }
 }
+
+/// The sheen lobe's directional albedo by an independent quadrature: tests/common's
+/// integrator over half vectors (the baker integrates over light directions).
+fn sheen_albedo_by_half_vectors(n_dot_v: f64, roughness: f64) -> f64 {
+    let alpha = roughness.max(0.045).powi(2);
+    directional_albedo(n_dot_v, 1.0, |c| {
+        d_charlie::<f64>(c.n_dot_h, Alpha(alpha))
+            * v_sheen_charlie::<f64>(c.n_dot_v, c.n_dot_l, Alpha(alpha))
+    })
+}
+
+#[test]
+fn the_sheen_table_is_the_lobes_albedo() {
+    use refshade::lut::SheenLut;
+    let lut = SheenLut::bake(16, &|_| {}).unwrap();
+    let (mut worst, mut worst_estimate, mut largest) = (0.0f64, 0.0f64, 0.0f64);
+    for j in 0..16 {
+        for i in 0..16 {
+            let (nv, r) = ((i as f64 + 0.5) / 16.0, (j as f64 + 0.5) / 16.0);
+            let reference = sheen_albedo_by_half_vectors(nv, r);
+            let e = lut.get(i, j);
+            worst = worst.max((e - reference).abs() / reference.max(1.0));
+            worst_estimate = worst_estimate.max(lut.estimated_error[j * 16 + i]);
+            largest = largest.max(e);
+        }
+    }
+    println!("sheen table against half-vector quadrature: {worst:.2e} (estimate {worst_estimate:.2e}), largest E {largest:.4}");
+    assert!(worst < 2e-6, "{worst}");
+}
+
+/// The sheen over a white Lambertian base, layered as KHR_materials_sheen does, in a white
+/// furnace: c E(n·v) from the lobe plus the base's (1/π) · scaling(c, E(n·v), E(n·l)) over the
+/// hemisphere. Since the scaling is at most 1 − c E(n·v), the stack returns at most 1 wherever
+/// the lobe alone does (c E(n·v) ≤ 1); where the lobe exceeds 1 the base is gone and the
+/// stack returns the lobe's excess. With E from the table (bilinear, 32² texels) the stack
+/// keeps within 1 + c times the table's interpolation error at n·v.
+#[test]
+fn sheen_over_a_white_base_keeps_to_the_furnace() {
+    use refshade::lut::{sheen_albedo_quadrature, SheenLut, SHEEN_QUADRATURE_ORDER};
+    use refshade::quadrature::{gauss_legendre, integrate_panels};
+    let lut = SheenLut::bake(32, &|_| {}).unwrap();
+    let rule = gauss_legendre(12);
+    let breaks = [0.0, 0.01, 0.05, 0.2, 0.5, 1.0];
+    let exact = |mu: f64, r: f64| sheen_albedo_quadrature(mu, r, SHEEN_QUADRATURE_ORDER);
+    let (mut worst_exact, mut worst_table, mut overshoot) = (0.0f64, 0.0f64, (0.0f64, 0.0, 0.0));
+    for colour in [1.0, 0.6] {
+        let c = glam::DVec3::new(colour, 0.3, 0.1);
+        for r in [0.045, 0.1, 0.3, 0.5, 0.8, 1.0] {
+            for nv in [1.0, 0.7, 0.4, 0.2, 0.05, 0.02] {
+                // The lobe reflects its own albedo whatever the table says; the table only
+                // scales the base.
+                let lobe = colour * exact(nv, r);
+                let stack = |albedo: &dyn Fn(f64) -> f64| {
+                    let ev = albedo(nv);
+                    let base = integrate_panels(&breaks, &rule, |mu_l| {
+                        2.0 * mu_l * sheen_albedo_scaling::<f64>(c, ev, albedo(mu_l))
+                    });
+                    (lobe + base, lobe)
+                };
+                let (total, lobe) = stack(&|mu| exact(mu, r));
+                if lobe <= 1.0 {
+                    worst_exact = worst_exact.max(total - 1.0);
+                    let (table_total, _) = stack(&|mu| lut.sample(mu, r));
+                    worst_table = worst_table.max(table_total - 1.0);
+                } else {
+                    // Nothing is left beneath a lobe that returns more than it receives.
+                    assert!((total - lobe).abs() < 1e-12, "{total} {lobe}");
+                    if total > overshoot.0 {
+                        overshoot = (total, r, nv);
+                    }
+                }
+            }
+        }
+    }
+    println!("sheen over white: {worst_exact:.1e} past 1 with the exact E, {worst_table:.1e} with the table's; where the lobe exceeds 1, {:.3} at roughness {}, n·v {}", overshoot.0, overshoot.1, overshoot.2);
+    assert!(worst_exact <= 1e-12, "{worst_exact}");
+    assert!(worst_table <= 3e-4, "{worst_table}");
+}
+
+#[test]
+fn the_sheen_table_reads_as_a_clamped_bilinear_sampler() {
+    use refshade::lut::SheenLut;
+    let lut = SheenLut::bake(8, &|_| {}).unwrap();
+    let centre = |i: usize| (i as f64 + 0.5) / 8.0;
+    for j in 0..8 {
+        for i in 0..8 {
+            assert_eq!(lut.sample(centre(i), centre(j)), lut.get(i, j));
+        }
+    }
+    // Past the outer centres the edge texels hold; halfway between two, their mean.
+    assert_eq!(lut.sample(0.0, 1.0), lut.get(0, 7));
+    assert_eq!(lut.sample(-3.0, f64::NAN), lut.get(0, 0));
+    let mid = lut.sample((centre(2) + centre(3)) / 2.0, centre(5));
+    assert!((mid - (lut.get(2, 5) + lut.get(3, 5)) / 2.0).abs() < 1e-15);
+    assert!(SheenLut::bake(0, &|_| {}).is_err());
+}

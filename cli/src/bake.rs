@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::Args;
 use refshade::env::PrefilterMethod;
 use refshade::ibl::DfgModel;
-use refshade::lut::{DfgLut, LutMethod, LUT_DEFAULT_SAMPLES};
+use refshade::lut::{DfgLut, LutMethod, SheenLut, LUT_DEFAULT_SAMPLES};
 
 use crate::CliError;
 
@@ -16,6 +16,11 @@ pub struct LutArgs {
     /// The geometry model: schlick-ggx or height-correlated.
     #[arg(long, default_value = "schlick-ggx", conflicts_with = "audit")]
     model: String,
+    /// Bake the KHR_materials_sheen lobe's directional albedo E(n·v, sheen roughness)
+    /// instead (one channel, by quadrature, in the same layout); .csv, .exr or .ktx2, since
+    /// it passes 1 at low sheen roughness.
+    #[arg(long, conflicts_with_all = ["audit", "model", "method", "samples", "gpu"])]
+    sheen: bool,
     /// Texels per side.
     #[arg(long, default_value_t = 128, conflicts_with = "audit")]
     size: usize,
@@ -125,11 +130,14 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
             error_map: args.error_map.as_ref(),
         });
     }
-    let model: DfgModel = crate::render::choice(&args.model, "model")?;
     let out = args
         .out
         .as_ref()
         .expect("clap requires --out without --audit");
+    if args.sheen {
+        return sheen_lut(args, out);
+    }
+    let model: DfgModel = crate::render::choice(&args.model, "model")?;
     check_output(out, &["csv", "exr", "png", "ktx2"])?;
     let format = extension(out);
     if args.half && format != "ktx2" {
@@ -198,6 +206,33 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
                 image::Rgb([q(s), q(b), 0])
             });
             image.save(out).map_err(|e| e.to_string())
+        }
+    };
+    written.map_err(|e| CliError::Usage(format!("cannot write {}: {e}", out.display())))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `refshade lut --sheen`: the sheen albedo table to a float file.
+fn sheen_lut(args: &LutArgs, out: &Path) -> Result<ExitCode, CliError> {
+    check_output(out, &["csv", "exr", "ktx2"])?;
+    let format = extension(out);
+    if args.half && format != "ktx2" {
+        return Err(CliError::Usage("--half is for a .ktx2 output".into()));
+    }
+    let lut = SheenLut::bake(args.size, &progress(args.size, "sheen rows"))?;
+    let written = match format.as_str() {
+        "csv" => std::fs::write(out, lut.to_csv()).map_err(|e| e.to_string()),
+        "ktx2" => std::fs::write(out, refshade::lut::file::sheen_to_ktx2(&lut, args.half))
+            .map_err(|e| e.to_string()),
+        _ => {
+            use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+            let channels = SpecificChannels::build()
+                .with_channel("R")
+                .with_pixel_fn(|p: Vec2<usize>| (lut.get(p.0, p.1) as f32,));
+            Image::from_channels((lut.size, lut.size), channels)
+                .write()
+                .to_file(out)
+                .map_err(|e| e.to_string())
         }
     };
     written.map_err(|e| CliError::Usage(format!("cannot write {}: {e}", out.display())))?;

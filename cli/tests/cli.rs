@@ -357,13 +357,81 @@ fn lut_writes_csv_exr_and_png_and_rejects_bad_requests() {
         (&["prefilter", "--gpu", "--size", "48"], "power-of-two size"),
     ];
     for (args, expected) in bad {
-        let out = refshade(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert_refused(args, expected);
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
+
+/// `args` exit with status 2 and one line of stderr that contains `expected`.
+fn assert_refused(args: &[&str], expected: &str) {
+    let out = refshade(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}");
+    assert!(
+        stderr.contains(expected) && stderr.lines().count() == 1,
+        "{args:?}: {stderr}"
+    );
+}
+
+#[test]
+fn lut_sheen_writes_the_sheen_albedo_table_in_float_formats_only() {
+    let dir = std::env::temp_dir().join(format!("refshade-sheen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for ext in ["csv", "exr", "ktx2"] {
+        let path = dir.join(format!("sheen.{ext}"));
+        let out = refshade(&[
+            "lut",
+            "--sheen",
+            "--size",
+            "4",
+            "--out",
+            path.to_str().unwrap(),
+        ]);
         assert!(
-            stderr.contains(expected) && stderr.lines().count() == 1,
-            "{args:?}: {stderr}"
+            out.status.success(),
+            "{ext}: {}",
+            String::from_utf8_lossy(&out.stderr)
         );
+    }
+    // One float channel.
+    let meta = exr::meta::MetaData::read_from_file(dir.join("sheen.exr"), false).unwrap();
+    assert_eq!(meta.headers[0].channels.list.len(), 1);
+    let csv = std::fs::read_to_string(dir.join("sheen.csv")).unwrap();
+    assert!(csv.starts_with("i,j,n_dot_v,sheen_roughness,albedo\n"));
+    assert_eq!(csv.lines().count(), 17);
+    let first: f64 = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(4)
+        .unwrap()
+        .parse()
+        .unwrap();
+    // R32_SFLOAT: its one level, 16 texels of 4 bytes, ends the file, row 0 first.
+    let ktx2 = std::fs::read(dir.join("sheen.ktx2")).unwrap();
+    let level = &ktx2[ktx2.len() - 64..];
+    let texel = f32::from_le_bytes(level[..4].try_into().unwrap());
+    assert_eq!(texel, first as f32);
+    for (args, expected) in [
+        (
+            &["lut", "--sheen", "--out", "x.png"][..],
+            "expected a .csv, .exr or .ktx2 file",
+        ),
+        (
+            &["lut", "--sheen", "--gpu", "--out", "x.csv"][..],
+            "cannot be used with",
+        ),
+        (
+            &["lut", "--sheen", "--size", "0", "--out", "x.csv"][..],
+            "LUT size must be in [1, 4096]",
+        ),
+        (
+            &["lut", "--sheen", "--half", "--out", "x.csv"][..],
+            "--half is for a .ktx2 output",
+        ),
+    ] {
+        assert_refused(args, expected);
     }
     std::fs::remove_dir_all(dir).ok();
 }

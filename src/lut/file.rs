@@ -9,7 +9,7 @@ use std::io::{Cursor, Read};
 use std::path::Path;
 
 use super::layout::{AuditError, Table};
-use super::DfgLut;
+use super::{DfgLut, SheenLut};
 use crate::limits::AUDIT_MAX_SIDE;
 
 /// The KTX2 formats, for [`ktx2_bytes`].
@@ -404,6 +404,28 @@ pub fn lut_to_ktx2(lut: &DfgLut, half: bool) -> Vec<u8> {
             }
         }
     }
+    ktx2_bytes(format, lut.size, lut.size, &data)
+}
+
+/// The sheen albedo table as a KTX2 file of one level: R32_SFLOAT (`half` false) or
+/// R16_SFLOAT, in the DFG LUT's layout.
+pub fn sheen_to_ktx2(lut: &SheenLut, half: bool) -> Vec<u8> {
+    let format = if half {
+        ktx2::Format::R16_SFLOAT
+    } else {
+        ktx2::Format::R32_SFLOAT
+    };
+    let data: Vec<u8> = lut
+        .texels
+        .iter()
+        .flat_map(|v| {
+            if half {
+                half::f16::from_f64(*v).to_le_bytes().to_vec()
+            } else {
+                (*v as f32).to_le_bytes().to_vec()
+            }
+        })
+        .collect();
     ktx2_bytes(format, lut.size, lut.size, &data)
 }
 

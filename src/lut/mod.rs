@@ -17,7 +17,9 @@ pub mod audit;
 pub mod file;
 mod layout;
 mod quadrature;
+mod sheen;
 pub use quadrature::{dfg_quadrature, dfg_quadrature_nodes, LUT_QUADRATURE_ORDER};
+pub use sheen::{sheen_albedo_quadrature, SheenLut, SHEEN_QUADRATURE_ORDER};
 
 /// Samples per texel of the Monte Carlo baker by default: 32768 keeps every texel within
 /// 1e-4 with a margin of 2.
@@ -59,9 +61,6 @@ impl core::fmt::Display for LutError {
 }
 
 impl std::error::Error for LutError {}
-
-/// One baked texel: (scale, bias) and its error estimate.
-type Texel = ([f64; 2], f64);
 
 /// A baked DFG LUT.
 #[derive(Clone, Debug, PartialEq)]
@@ -125,39 +124,8 @@ impl DfgLut {
                 }
             }
         };
-        let done = std::sync::atomic::AtomicUsize::new(0);
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let threads = std::thread::available_parallelism()
-            .map_or(1, |n| n.get())
-            .min(size);
-        let mut rows: Vec<(usize, Vec<Texel>)> = std::thread::scope(|scope| {
-            let workers: Vec<_> = (0..threads)
-                .map(|_| {
-                    scope.spawn(|| {
-                        let mut mine = Vec::new();
-                        loop {
-                            let j = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                            if j >= size {
-                                break;
-                            }
-                            let r = Self::centre(j, size);
-                            let row: Vec<Texel> =
-                                (0..size).map(|i| texel(Self::centre(i, size), r)).collect();
-                            mine.push((j, row));
-                            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
-                        }
-                        mine
-                    })
-                })
-                .collect();
-            workers
-                .into_iter()
-                .flat_map(|w| w.join().expect("a baking thread panicked"))
-                .collect()
-        });
-        rows.sort_by_key(|(j, _)| *j);
         let (texels, estimated_error): (Vec<[f64; 2]>, Vec<f64>) =
-            rows.into_iter().flat_map(|(_, r)| r).unzip();
+            bake_rows(size, progress, texel).into_iter().unzip();
         Ok(DfgLut {
             size,
             model,
@@ -193,4 +161,47 @@ impl DfgLut {
         }
         s
     }
+}
+
+/// Every texel of a `size`² table in docs/SPEC.md's layout, `texel(n·v, roughness)` at the
+/// texel centres, row-major (row j: roughness (j + 0.5) / size), each row baked by the next
+/// free one of the available cores. `progress` is called with the rows finished so far.
+pub(crate) fn bake_rows<T: Send>(
+    size: usize,
+    progress: &(dyn Fn(usize) + Sync),
+    texel: impl Fn(f64, f64) -> T + Sync,
+) -> Vec<T> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let (done, next) = (AtomicUsize::new(0), AtomicUsize::new(0));
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(size.max(1));
+    let mut rows: Vec<(usize, Vec<T>)> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let j = next.fetch_add(1, Ordering::Relaxed);
+                        if j >= size {
+                            break;
+                        }
+                        let r = DfgLut::centre(j, size);
+                        let row = (0..size)
+                            .map(|i| texel(DfgLut::centre(i, size), r))
+                            .collect();
+                        mine.push((j, row));
+                        progress(done.fetch_add(1, Ordering::Relaxed) + 1);
+                    }
+                    mine
+                })
+            })
+            .collect();
+        workers
+            .into_iter()
+            .flat_map(|w| w.join().expect("a baking thread panicked"))
+            .collect()
+    });
+    rows.sort_by_key(|(j, _)| *j);
+    rows.into_iter().flat_map(|(_, r)| r).collect()
 }
