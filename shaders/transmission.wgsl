@@ -8,11 +8,12 @@
 fn refraction_direction(v: vec3<f32>, n: vec3<f32>, eta: f32) -> vec3<f32> {
     let nn = refshade_normalize_or(n, vec3<f32>(0.0, 0.0, 1.0));
     let vv = refshade_normalize_or(v, nn);
-    let c = saturate(dot(nn, vv));
+    let nv = dot(nn, vv);
+    let c = saturate(nv);
     let e = clamp(eta, REFSHADE_ETA_MIN, REFSHADE_IOR_MAX);
     // sin^2 theta_i as |n x v|^2, precise for v near n; 1 for a view below the surface.
     let x = cross(nn, vv);
-    let s2 = select(1.0, min(dot(x, x), 1.0), dot(nn, vv) > 0.0);
+    let s2 = select(1.0, min(dot(x, x), 1.0), nv > 0.0);
     let g2 = refshade_eta_squared_less_sine_squared(e, c, s2);
     if g2 < 0.0 {
         return vec3<f32>(0.0);

@@ -42,12 +42,13 @@ catalogue! {
         let z = T::Vec3::new(T::ZERO, T::ZERO, T::ONE);
         let n = n.normalize_or(z);
         let v = v.normalize_or(n);
-        let c = n.dot(v).saturate();
+        let nv = n.dot(v);
+        let c = nv.saturate();
         let e = eta.clamp_to(T::lit(ETA_MIN), T::lit(IOR_MAX));
         // sin² θ_i as |n × v|², which keeps its precision for v near n, where (1 − c)(1 + c)
         // would round c to 1 first (and at η = 1e-4 turn a refraction into total internal
         // reflection); 1 for a view below the surface, as c = 0.
-        let s2 = if n.dot(v) > T::ZERO {
+        let s2 = if nv > T::ZERO {
             let x = n.cross(v);
             x.dot(x).min(T::ONE)
         } else {
