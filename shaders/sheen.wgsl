@@ -1,5 +1,5 @@
 // refshade sheen.wgsl: the visibility of the KHR_materials_sheen lobe (its distribution is
-// brdf.wgsl's d_charlie). Twin of src/sheen.rs; needs brdf.wgsl. alpha is (sheen roughness)^2.
+// brdf.wgsl's d_charlie). Twin of src/sheen.rs; needs brdf.wgsl and ibl.wgsl. alpha is (sheen roughness)^2.
 
 // Ashikhmin and Premoze's cloth visibility as Neubelt and Pettineo use it.
 // 1 / (4 (n·l + n·v − n·l n·v))  [Ashikhmin and Premože 2007; Neubelt and Pettineo 2013]
@@ -51,4 +51,37 @@ fn sheen_albedo_scaling(sheen_color: vec3<f32>, albedo_v: f32, albedo_l: f32) ->
     let m = max(c.x, max(c.y, c.z));
     let e = max(max(albedo_v, 0.0), max(albedo_l, 0.0));
     return saturate(1.0 - m * e);
+}
+
+// The sheen lobe's directional albedo by Monte Carlo, the sheen table's GPU baker: light
+// directions uniform over the hemisphere at the half-cell-shifted Hammersley set, blocked
+// sums as dfg's. Needs ibl.wgsl (hammersley, DFG_SUM_BLOCK).
+// E = ∫ D_Charlie(n·h) V_Charlie(n·v, n·l) n·l dω_l ≈ (2π / N) Σ D V n·l, l uniform over the hemisphere  [Khronos KHR_materials_sheen; Estevez and Kulla 2017]
+fn sheen_albedo(n_dot_v: f32, sheen_roughness: f32, samples: u32) -> f32 {
+    let nv = clamp(n_dot_v, REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
+    let r = saturate(sheen_roughness);
+    let alpha = r * r;
+    let sin_v = sqrt((1.0 - nv) * (1.0 + nv));
+    let lambda_v = lambda_sheen(nv, alpha);
+    // samples clamped to [1, 2^24] (MAX_SAMPLES), as on the CPU.
+    let n = clamp(samples, 1u, 16777216u);
+    let half_cell = 0.5 / f32(n);
+    var sum = 0.0;
+    for (var first = 0u; first < n; first += DFG_SUM_BLOCK) {
+        var block = 0.0;
+        let last = min(n, first + DFG_SUM_BLOCK);
+        for (var i = first; i < last; i++) {
+            let point = hammersley(i, n);
+            let mu_l = point.x + half_cell;
+            // The azimuth from the view's, in [-pi, pi] where WGSL's cos is accurate.
+            let phi = REFSHADE_PI * (2.0 * (point.y + half_cell) - 1.0);
+            let sin_l = sqrt((1.0 - mu_l) * (1.0 + mu_l));
+            let v_dot_l = nv * mu_l + sin_v * sin_l * cos(phi);
+            let n_dot_h = min((nv + mu_l) / sqrt(2.0 * (1.0 + v_dot_l)), 1.0);
+            // D V n.l = D / (4 n.v (1 + Lambda(n.v) + Lambda(n.l))).
+            block += d_charlie(n_dot_h, alpha) / (4.0 * nv * (1.0 + lambda_v + lambda_sheen(mu_l, alpha)));
+        }
+        sum += block;
+    }
+    return 2.0 * REFSHADE_PI * sum / f32(n);
 }

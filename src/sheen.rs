@@ -2,12 +2,18 @@
 //! distribution (`brdf::d_charlie`): the cheap term of Ashikhmin and Premože as Neubelt and
 //! Pettineo use it, and the Smith-style term from Estevez and Kulla's fit of the Charlie Λ.
 //!
-//! Twin: `shaders/sheen.wgsl` (needs `brdf` for its floors). α is (sheen roughness)², as the
+//! Twin: `shaders/sheen.wgsl` (needs `brdf`, and `ibl` for the Hammersley set). α is (sheen roughness)², as the
 //! extension defines it; cosines first.
 
-use crate::brdf::{COSINE_FLOOR, MIN_SHADE_ROUGHNESS};
+use core::f64::consts::PI;
+
+use crate::brdf::{d_charlie, COSINE_FLOOR, MIN_SHADE_N_DOT_V, MIN_SHADE_ROUGHNESS};
 use crate::catalogue::declare::catalogue;
-use crate::real::{Alpha, Real, Vector3};
+use crate::ibl::{hammersley, DFG_SUM_BLOCK, MAX_SAMPLES};
+use crate::real::{Alpha, Real, Roughness, Vector2, Vector3};
+
+/// Samples per call of [`sheen_albedo`] by default.
+pub const SHEEN_DEFAULT_SAMPLES: u32 = 1024;
 
 /// Estevez and Kulla's fit L(x) = a / (1 + b x^c) + d x + e of the Charlie ln Λ, its five
 /// coefficients at α = 1 (first) and α = 0 (second), interpolated by (1 − α)².
@@ -115,5 +121,52 @@ catalogue! {
         let m = c.x().max(c.y()).max(c.z());
         let e = albedo_v.max(T::ZERO).max(albedo_l.max(T::ZERO));
         (T::ONE - m * e).saturate()
+    }
+
+    /// KHR_materials_sheen's directional albedo E(n·v, r) by Monte Carlo, for the sheen
+    /// table's GPU baker: `samples` light directions uniform over the hemisphere (n·l and
+    /// the azimuth from the Hammersley set, shifted by half a cell), E ≈ (2π / N) Σ D V n·l
+    /// with D = `d_charlie`, V = `v_sheen_charlie`, in the blocked sums of `dfg`. The
+    /// quadrature of `lut::SheenLut` is the converged reference; this estimate converges to
+    /// it (tests/references.rs).
+    ///
+    /// n·v is clamped to `[MIN_SHADE_N_DOT_V, 1]`, r to `[0, 1]` (α floored as `d_charlie`
+    /// floors it), `samples` to `[1, MAX_SAMPLES]` (its cost is linear in it). Its `f32`
+    /// bound is `d_charlie`'s: sin^(1/α) θ_h raises the rounding of n·h to the power 1/α,
+    /// up to 494 at the floor.
+    #[entry(formula = "E = ∫ D_Charlie(n·h) V_Charlie(n·v, n·l) n·l dω_l ≈ (2π / N) Σ D V n·l, l uniform over the hemisphere",
+            source = "Khronos KHR_materials_sheen; Estevez and Kulla 2017", tolerance = Tolerance::new(1024.0, 2e-5))]
+    #[inline]
+    pub fn sheen_albedo<T: Real>(
+        #[Cosine] n_dot_v: T,
+        #[Roughness] sheen_roughness: Roughness<T>,
+        #[option(SampleCount, SHEEN_DEFAULT_SAMPLES)] samples: u32,
+    ) -> T {
+        let nv = n_dot_v.clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
+        let r = sheen_roughness.0.saturate();
+        let alpha = Alpha(r * r);
+        let sin_v = ((T::ONE - nv) * (T::ONE + nv)).sqrt();
+        let lambda_v = lambda_sheen(nv, alpha);
+        let n = samples.clamp(1, MAX_SAMPLES);
+        let half_cell = T::lit(0.5) / T::from_u32(n);
+        let mut sum = T::ZERO;
+        for first in (0..n).step_by(DFG_SUM_BLOCK as usize) {
+            let mut block = T::ZERO;
+            for i in first..n.min(first + DFG_SUM_BLOCK) {
+                let point = hammersley::<T>(i, n);
+                let mu_l = point.x() + half_cell;
+                // The azimuth from the view's, in [−π, π] where WGSL's cos is accurate.
+                let phi = T::lit(PI) * (T::lit(2.0) * (point.y() + half_cell) - T::ONE);
+                let sin_l = ((T::ONE - mu_l) * (T::ONE + mu_l)).sqrt();
+                let v_dot_l = nv * mu_l + sin_v * sin_l * phi.cos();
+                let n_dot_h = ((nv + mu_l) / (T::lit(2.0) * (T::ONE + v_dot_l)).sqrt()).min(T::ONE);
+                // D V n·l = D / (4 n·v (1 + Λ(n·v) + Λ(n·l))).
+                block = block
+                    + d_charlie(n_dot_h, alpha)
+                        / (T::lit(4.0) * nv * (T::ONE + lambda_v + lambda_sheen(mu_l, alpha)));
+            }
+            sum = sum + block;
+        }
+        T::lit(2.0 * PI) * sum / T::from_u32(n)
     }
 }

@@ -64,10 +64,11 @@ modules! {
     /// `clearcoat.wgsl`: the clear coat's lobe, its visibility and its layering
     /// (KHR_materials_clearcoat).
     Clearcoat = "clearcoat" needs [Brdf],
-    /// `sheen.wgsl`: the sheen lobe's visibility terms (KHR_materials_sheen).
-    Sheen = "sheen" needs [Brdf],
     /// `ibl.wgsl`: Hammersley, GGX sampling, the DFG term and the IBL readers.
     Ibl = "ibl" needs [Brdf, Anisotropy],
+    /// `sheen.wgsl`: the sheen lobe's visibility terms, its albedo scaling and the sampler
+    /// of its albedo table (KHR_materials_sheen); after `ibl`, whose Hammersley set it uses.
+    Sheen = "sheen" needs [Brdf, Ibl],
     /// `normal.wgsl`: normal mapping.
     Normal = "normal" needs [],
     /// `transmission.wgsl`: the refracted direction, the thin-walled transmission lobe and

@@ -681,12 +681,13 @@ fn relative(value: f64, reference: f64) -> f64 {
 fn every_function_matches_its_independent_reference() {
     let refs = references();
     let mut failures = Vec::new();
-    // dfg is checked against quadrature below; the visible-normal sampler has no closed form
+    // dfg and sheen_albedo are checked against quadrature below; the visible-normal sampler has no closed form
     // of its ξ-to-h map, and is checked by its distribution (chi-square) in physics.rs, its
     // anisotropic form in anisotropy.rs.
     for entry in CATALOGUE.iter().filter(|e| {
         ![
             "dfg",
+            "sheen_albedo",
             "importance_sample_ggx_visible",
             "importance_sample_ggx_visible_anisotropic",
         ]
@@ -919,4 +920,43 @@ fn dfg_sample_count_map() {
             );
         }
     }
+}
+
+/// The sheen albedo's Monte Carlo estimate converges to the sheen table's quadrature (itself
+/// within 8.4e-7 of an independent one, tests/sheen.rs): in f64 and f32 at 65,536 samples,
+/// and the error shrinks from 1,024 samples.
+#[test]
+fn sheen_albedo_converges_to_the_quadrature() {
+    let entry = catalogue::find("sheen_albedo").unwrap();
+    let (mut worst_many, mut worst_few, mut worst32) = (0.0f64, 0.0f64, 0.0f64);
+    for n_dot_v in [0.02, 0.1, 0.3, 0.6, 1.0] {
+        for roughness in [0.045, 0.1, 0.3, 0.6, 1.0] {
+            let exact = refshade::lut::sheen_albedo_quadrature(n_dot_v, roughness, 16);
+            let at = |samples: u32| {
+                let r64 = Inputs {
+                    reals: vec![n_dot_v, roughness],
+                    uints: vec![samples],
+                };
+                let r32 = Inputs {
+                    reals: vec![n_dot_v as f32, roughness as f32],
+                    uints: vec![samples],
+                };
+                (
+                    entry.eval::<f64>(&r64).unwrap()[0],
+                    entry.eval::<f32>(&r32).unwrap()[0] as f64,
+                )
+            };
+            let (many, many32) = at(65536);
+            let (few, _) = at(1024);
+            let scale = exact.max(1.0);
+            worst_many = worst_many.max((many - exact).abs() / scale);
+            worst_few = worst_few.max((few - exact).abs() / scale);
+            worst32 = worst32.max((many32 - many).abs() / scale);
+        }
+    }
+    println!("sheen_albedo against quadrature: {worst_many:.1e} at 65,536 samples, {worst_few:.1e} at 1,024; f32 against f64 {worst32:.1e}");
+    assert!(worst_many < 1e-5, "{worst_many}");
+    assert!(worst_few < 5e-3, "{worst_few}");
+    assert!(worst_many < worst_few, "{worst_many} {worst_few}");
+    assert!(worst32 < 1e-4, "{worst32}");
 }

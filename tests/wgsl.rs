@@ -53,6 +53,23 @@ fn every_module_validates_alone_with_its_dependencies_and_all_together() {
     assert_eq!(wgsl::compose(&Module::ALL), wgsl::all());
 }
 
+/// Module::ALL lists every module after the modules it needs: the order in which naga_oil
+/// and WESL packagers add them (cli/tests/packages.rs) and `compose` emits them.
+#[test]
+fn modules_are_listed_after_their_dependencies() {
+    for (at, module) in Module::ALL.iter().enumerate() {
+        for dep in module.dependencies() {
+            let dep_at = Module::ALL.iter().position(|m| m == dep).unwrap();
+            assert!(
+                dep_at < at,
+                "{} needs {}, listed after it",
+                module.name(),
+                dep.name()
+            );
+        }
+    }
+}
+
 #[test]
 fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
     let module = validate("all", &wgsl::all());

@@ -17,9 +17,10 @@ pub struct LutArgs {
     #[arg(long, default_value = "schlick-ggx", conflicts_with = "audit")]
     model: String,
     /// Bake the KHR_materials_sheen lobe's directional albedo E(n·v, sheen roughness)
-    /// instead (one channel, by quadrature, in the same layout); .csv, .exr or .ktx2, since
-    /// it passes 1 at low sheen roughness.
-    #[arg(long, conflicts_with_all = ["audit", "model", "method", "samples", "gpu"])]
+    /// instead (one channel in the same layout, by quadrature; with --gpu by Monte Carlo,
+    /// --samples per texel, default 4096); .csv, .exr or .ktx2, since it passes 1 at low
+    /// sheen roughness.
+    #[arg(long, conflicts_with_all = ["audit", "model", "method"])]
     sheen: bool,
     /// Texels per side.
     #[arg(long, default_value_t = 128, conflicts_with = "audit")]
@@ -212,6 +213,10 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Light directions per texel of `refshade lut --sheen --gpu` by default: within 3e-6 of the
+/// quadrature at 65,536, 3e-3 at 1,024 (tests/references.rs).
+const SHEEN_GPU_SAMPLES: u32 = 4096;
+
 /// `refshade lut --sheen`: the sheen albedo table to a float file.
 fn sheen_lut(args: &LutArgs, out: &Path) -> Result<ExitCode, CliError> {
     check_output(out, &["csv", "exr", "ktx2"])?;
@@ -219,7 +224,25 @@ fn sheen_lut(args: &LutArgs, out: &Path) -> Result<ExitCode, CliError> {
     if args.half && format != "ktx2" {
         return Err(CliError::Usage("--half is for a .ktx2 output".into()));
     }
-    let lut = SheenLut::bake(args.size, &progress(args.size, "sheen rows"))?;
+    let lut = if args.gpu {
+        let samples = args.samples.unwrap_or(SHEEN_GPU_SAMPLES);
+        // The request is checked before an adapter is looked for.
+        if args.size == 0 || args.size > refshade::lut::LUT_MAX_SIZE {
+            return Err(refshade::lut::LutError::Size(args.size).into());
+        }
+        if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
+            return Err(refshade::lut::LutError::Samples(samples).into());
+        }
+        let gpu = crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string()))?;
+        gpu.bake_sheen_lut(args.size, samples)
+            .map_err(|e| CliError::Gpu(e.to_string()))?
+    } else if args.samples.is_some() {
+        return Err(CliError::Usage(
+            "--samples is for --sheen --gpu; the CPU bakes by quadrature".into(),
+        ));
+    } else {
+        SheenLut::bake(args.size, &progress(args.size, "sheen rows"))?
+    };
     let written = match format.as_str() {
         "csv" => std::fs::write(out, lut.to_csv()).map_err(|e| e.to_string()),
         "ktx2" => std::fs::write(out, refshade::lut::file::sheen_to_ktx2(&lut, args.half))

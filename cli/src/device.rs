@@ -73,6 +73,10 @@ mod nogpu {
             match *self {}
         }
 
+        pub fn bake_sheen_lut(&self, _: usize, _: u32) -> Result<refshade::lut::SheenLut, NoGpu> {
+            match *self {}
+        }
+
         pub fn prefilter(
             &self,
             _: refshade::env::Cube,

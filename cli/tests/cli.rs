@@ -419,8 +419,8 @@ fn lut_sheen_writes_the_sheen_albedo_table_in_float_formats_only() {
             "expected a .csv, .exr or .ktx2 file",
         ),
         (
-            &["lut", "--sheen", "--gpu", "--out", "x.csv"][..],
-            "cannot be used with",
+            &["lut", "--sheen", "--samples", "64", "--out", "x.csv"][..],
+            "--samples is for --sheen --gpu",
         ),
         (
             &["lut", "--sheen", "--size", "0", "--out", "x.csv"][..],

@@ -360,6 +360,27 @@ fn the_gpu_lut_bake_matches_the_cpu_quadrature_within_its_monte_carlo_bound() {
 }
 
 #[test]
+fn the_gpu_sheen_table_matches_the_cpu_quadrature() {
+    // The WGSL sheen_albedo by Monte Carlo at 4,096 light directions per texel against the
+    // CPU's quadrature, every texel of a 32² table, relative to max(1, E) (E passes 1 at low
+    // sheen roughness): 3.2e-4 measured on lavapipe, at the smoothest row's grazing texel.
+    use refshade::lut::SheenLut;
+    let Some(gpu) = adapter() else { return };
+    let on_gpu = gpu.bake_sheen_lut(32, 4096).unwrap();
+    let on_cpu = SheenLut::bake(32, &|_| {}).unwrap();
+    let worst = on_gpu
+        .texels
+        .iter()
+        .zip(&on_cpu.texels)
+        .map(|(g, c)| (g - c).abs() / c.max(1.0))
+        .fold(0.0, f64::max);
+    println!("GPU sheen table max relative difference {worst:.2e}");
+    assert!(worst < 1e-3, "{worst:.2e}");
+    assert!(gpu.bake_sheen_lut(0, 16).is_err());
+    assert!(gpu.bake_sheen_lut(8, 0).is_err());
+}
+
+#[test]
 fn the_gpu_prefilter_matches_the_cpu_convolution_texel_by_texel() {
     // shaders/prefilter.wgsl walks the same cells and output points as the CPU's convolution
     // with the kernel in f32: the built-in sky (its sun a sharp disc) and a smooth

@@ -12,8 +12,8 @@ pub struct KnownDefect {
     pub name: &'static str,
     /// A part of the adapter's name that identifies the driver (`llvmpipe`: lavapipe).
     pub adapter: &'static str,
-    /// The catalogue function whose rows it affects.
-    pub function: &'static str,
+    /// The catalogue functions whose rows it affects.
+    pub functions: &'static [&'static str],
     /// What goes wrong, and where.
     pub explanation: &'static str,
     /// Whether the defect affects the call of `function` on this row (reals, integers).
@@ -24,9 +24,10 @@ pub struct KnownDefect {
     pub reproducer: &'static str,
 }
 
-/// The loop iterations of one `dfg` call: one per sample, one per block of the summation.
-fn dfg_loop_iterations(_reals: &[f64], uints: &[u32]) -> u64 {
-    let n = u64::from(uints[1].max(1));
+/// The loop iterations of one `dfg` or `sheen_albedo` call (its sample count is its last
+/// integer argument): one per sample, one per block of the summation.
+fn sampling_loop_iterations(_reals: &[f64], uints: &[u32]) -> u64 {
+    let n = u64::from(uints.last().copied().unwrap_or(1).max(1));
     n + n.div_ceil(u64::from(DFG_SUM_BLOCK)) + 1
 }
 
@@ -37,14 +38,14 @@ pub const LLVMPIPE_LOOP_LIMIT: u64 = 65_535;
 pub static KNOWN_DEFECTS: &[KnownDefect] = &[KnownDefect {
     name: "llvmpipe-loop-limit",
     adapter: "llvmpipe",
-    function: "dfg",
+    functions: &["dfg", "sheen_albedo"],
     explanation: "Mesa's llvmpipe (lavapipe) ends every loop of an invocation once the \
         invocation has run 65,535 loop iterations in all (gallivm's \
         LP_MAX_TGSI_LOOP_ITERATIONS, a guard against endless loops shared by every loop of \
-        the shader), so a dfg call of 65,280 samples or more sums only the first \
-        ones. Neither naga nor refshade's WGSL is at fault: the SPIR-V loops are plain, and \
+        the shader), so a dfg or sheen_albedo call of 65,280 samples or more sums only the \
+        first ones. Neither naga nor refshade's WGSL is at fault: the SPIR-V loops are plain, and \
         the same call is right on other Vulkan drivers.",
-    affects: |reals, uints| dfg_loop_iterations(reals, uints) > LLVMPIPE_LOOP_LIMIT,
+    affects: |reals, uints| sampling_loop_iterations(reals, uints) > LLVMPIPE_LOOP_LIMIT,
     reproducer: "@group(0) @binding(0) var<storage, read_write> out: array<f32>;
 @compute @workgroup_size(1)
 fn main() {
@@ -63,6 +64,6 @@ fn main() {
 pub fn defects_for(adapter: &str, function: &str) -> Vec<&'static KnownDefect> {
     KNOWN_DEFECTS
         .iter()
-        .filter(|d| d.function == function && adapter.contains(d.adapter))
+        .filter(|d| d.functions.contains(&function) && adapter.contains(d.adapter))
         .collect()
 }

@@ -1,6 +1,7 @@
 //! The bakers on a GPU, by the library's own WGSL, as an engine bakes at load time: the DFG
 //! LUT by the `dfg` twin (Monte Carlo with visible-normal samples) over every texel through
-//! the harness's compute path, and the prefilter by `shaders/prefilter.wgsl`, the twin of the
+//! the harness's compute path, the sheen albedo table by the `sheen_albedo` twin (Monte Carlo
+//! over light directions) the same way, and the prefilter by `shaders/prefilter.wgsl`, the twin of the
 //! CPU's convolution. The CPU bakes are their references (tests bound the differences).
 
 use wgpu::util::DeviceExt;
@@ -12,7 +13,7 @@ use crate::env::prefilter::level_alpha;
 use crate::env::{check_prefilter, weighted_mean, Cube, EnvError, PrefilterMethod};
 use crate::ibl::{DfgModel, MAX_SAMPLES};
 use crate::inputs::Batch;
-use crate::lut::{DfgLut, LutError, LutMethod, LUT_MAX_SIZE};
+use crate::lut::{DfgLut, LutError, LutMethod, SheenLut, LUT_MAX_SIZE};
 use crate::wgsl;
 use crate::wrapper::Signature;
 
@@ -59,29 +60,7 @@ impl Gpu {
         size: usize,
         samples: u32,
     ) -> Result<DfgLut, GpuBakeError> {
-        if size == 0 || size > LUT_MAX_SIZE {
-            return Err(GpuBakeError::Lut(LutError::Size(size)));
-        }
-        if samples == 0 || samples > MAX_SAMPLES {
-            return Err(GpuBakeError::Lut(LutError::Samples(samples)));
-        }
-        let entry = catalogue::find("dfg").expect("the catalogue declares dfg");
-        let mut batch = Batch::new(entry.args);
-        for j in 0..size {
-            for i in 0..size {
-                batch
-                    .reals
-                    .extend([DfgLut::centre(i, size), DfgLut::centre(j, size)]);
-                batch.uints.extend([model.code(), samples]);
-            }
-        }
-        let (out, _) = self
-            .run_compute(
-                &wgsl::compose(&[entry.module]),
-                &Signature::of(entry),
-                &batch,
-            )
-            .map_err(GpuBakeError::Gpu)?;
+        let out = self.bake_table("dfg", size, samples, &[model.code(), samples])?;
         Ok(DfgLut {
             size,
             model,
@@ -92,6 +71,55 @@ impl Gpu {
                 .collect(),
             estimated_error: Vec::new(),
         })
+    }
+
+    /// Bakes a `size`² sheen albedo table with `samples` light directions per texel by the
+    /// WGSL `sheen_albedo` on this adapter (the layout of [`SheenLut::bake`], whose
+    /// quadrature is the reference; no error estimate).
+    pub fn bake_sheen_lut(&self, size: usize, samples: u32) -> Result<SheenLut, GpuBakeError> {
+        let out = self.bake_table("sheen_albedo", size, samples, &[samples])?;
+        Ok(SheenLut {
+            size,
+            texels: out.iter().map(|e| *e as f64).collect(),
+            estimated_error: Vec::new(),
+        })
+    }
+
+    /// The catalogue sampler `name` at every texel centre (n·v, roughness) of a `size`²
+    /// table in docs/SPEC.md's layout, with the integer arguments `uints`, through the
+    /// harness's compute path: its results, row-major. `size` and `samples` are checked
+    /// first.
+    fn bake_table(
+        &self,
+        name: &str,
+        size: usize,
+        samples: u32,
+        uints: &[u32],
+    ) -> Result<Vec<f32>, GpuBakeError> {
+        if size == 0 || size > LUT_MAX_SIZE {
+            return Err(GpuBakeError::Lut(LutError::Size(size)));
+        }
+        if samples == 0 || samples > MAX_SAMPLES {
+            return Err(GpuBakeError::Lut(LutError::Samples(samples)));
+        }
+        let entry = catalogue::find(name).expect("the catalogue declares the table's sampler");
+        let mut batch = Batch::new(entry.args);
+        for j in 0..size {
+            for i in 0..size {
+                batch
+                    .reals
+                    .extend([DfgLut::centre(i, size), DfgLut::centre(j, size)]);
+                batch.uints.extend_from_slice(uints);
+            }
+        }
+        let (out, _) = self
+            .run_compute(
+                &wgsl::compose(&[entry.module]),
+                &Signature::of(entry),
+                &batch,
+            )
+            .map_err(GpuBakeError::Gpu)?;
+        Ok(out)
     }
 
     /// The GGX prefilter of `env` into `levels` roughness levels on this adapter, by
