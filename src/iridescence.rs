@@ -11,7 +11,7 @@
 
 use crate::brdf::{one_minus_pow5_complement, pow5};
 use crate::catalogue::declare::catalogue;
-use crate::fresnel::{CRITICAL_ANGLE_ABS, IOR_MAX};
+use crate::fresnel::{f0_from_ior, CRITICAL_ANGLE_ABS, IOR_MAX};
 use crate::real::{Components, Real, Vector3};
 use core::f64::consts::{PI, TAU};
 
@@ -172,7 +172,8 @@ catalogue! {
         let c2 = g.sqrt() / n2;
         // The outside-film interface: Schlick's R₁₂, and its complement T₁₂₁ as
         // (1 − R₀)(1 − (1 − c)⁵) (no cancellation where R₁₂ is near 1).
-        let r0 = ((n2 - n1) / (n2 + n1)) * ((n2 - n1) / (n2 + n1));
+        let q12 = (n2 - n1) / (n2 + n1);
+        let r0 = q12 * q12;
         let r12 = r0 + (T::ONE - r0) * pow5(T::ONE - c1);
         let t121 = (T::ONE - r0) * one_minus_pow5_complement(c1);
         let phi21 = if n2 < n1 { T::ZERO } else { T::lit(PI) };
@@ -181,15 +182,15 @@ catalogue! {
         // The film's own f0 against air: the base's index is below the film's exactly where
         // its f0 is below this (compared in f0, where f32 and f64 agree at glTF's default
         // dielectric under a film of index 1.5, rather than in the rounded index).
-        let q = (n2 - T::ONE) / (n2 + T::ONE);
-        let film_f0 = q * q;
+        let film_f0 = f0_from_ior(n2);
         let pi = T::lit(PI);
         let channel = |f0: T| {
             // The film-base interface, the base's index from its f0 against air.
             let f0 = f0.clamp_to(T::ZERO, T::lit(BASE_F0_MAX));
             let s = f0.sqrt();
             let n3 = (T::ONE + s) / (T::ONE - s);
-            let r1 = ((n3 - n2) / (n3 + n2)) * ((n3 - n2) / (n3 + n2));
+            let q3 = (n3 - n2) / (n3 + n2);
+            let r1 = q3 * q3;
             let r23 = r1 + (T::ONE - r1) * pow5(T::ONE - c2);
             let phi = phi21 + if f0 < film_f0 { pi } else { T::ZERO };
             (r23, phi)

@@ -42,6 +42,40 @@ fn charlie_l<T: Real>(x: T, w: T) -> T {
     a / (T::ONE + b * x.powf(c)) + d * x + e
 }
 
+/// A view of the Charlie sheen lobe: n·v, sin θ_v, Λ(n·v) and α, what every light direction
+/// of its directional albedo shares.
+pub(crate) struct SheenView<T: Real> {
+    n_dot_v: T,
+    sin_v: T,
+    lambda_v: T,
+    alpha: Alpha<T>,
+}
+
+impl<T: Real> SheenView<T> {
+    /// The view at `n_dot_v` (in `(0, 1]`) of the lobe of `alpha`.
+    pub(crate) fn new(n_dot_v: T, alpha: Alpha<T>) -> Self {
+        SheenView {
+            n_dot_v,
+            sin_v: ((T::ONE - n_dot_v) * (T::ONE + n_dot_v)).sqrt(),
+            lambda_v: lambda_sheen(n_dot_v, alpha),
+            alpha,
+        }
+    }
+
+    /// D V n·l for light at `n_dot_l` and the azimuth of cosine `cos_phi` from the view's:
+    /// D / (4 n·v (1 + Λ(n·v) + Λ(n·l))) with n·h = (n·v + n·l) / |v + l|, the integrand of
+    /// both the sheen table's quadrature and [`sheen_albedo`].
+    pub(crate) fn lobe_cosine_weighted(&self, n_dot_l: T, cos_phi: T) -> T {
+        let (nv, mu_l) = (self.n_dot_v, n_dot_l);
+        let sin_l = ((T::ONE - mu_l) * (T::ONE + mu_l)).sqrt();
+        // |v + l|² = 2 (1 + v·l).
+        let v_dot_l = nv * mu_l + self.sin_v * sin_l * cos_phi;
+        let n_dot_h = ((nv + mu_l) / (T::lit(2.0) * (T::ONE + v_dot_l)).sqrt()).min(T::ONE);
+        d_charlie(n_dot_h, self.alpha)
+            / (T::lit(4.0) * nv * (T::ONE + self.lambda_v + lambda_sheen(mu_l, self.alpha)))
+    }
+}
+
 catalogue! {
     module: Sheen;
 
@@ -144,9 +178,7 @@ catalogue! {
     ) -> T {
         let nv = n_dot_v.clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
         let r = sheen_roughness.0.saturate();
-        let alpha = Alpha(r * r);
-        let sin_v = ((T::ONE - nv) * (T::ONE + nv)).sqrt();
-        let lambda_v = lambda_sheen(nv, alpha);
+        let view = SheenView::new(nv, Alpha(r * r));
         let n = samples.clamp(1, MAX_SAMPLES);
         let half_cell = T::lit(0.5) / T::from_u32(n);
         let mut sum = T::ZERO;
@@ -154,16 +186,9 @@ catalogue! {
             let mut block = T::ZERO;
             for i in first..n.min(first + DFG_SUM_BLOCK) {
                 let point = hammersley::<T>(i, n);
-                let mu_l = point.x() + half_cell;
                 // The azimuth from the view's, in [−π, π] where WGSL's cos is accurate.
                 let phi = T::lit(PI) * (T::lit(2.0) * (point.y() + half_cell) - T::ONE);
-                let sin_l = ((T::ONE - mu_l) * (T::ONE + mu_l)).sqrt();
-                let v_dot_l = nv * mu_l + sin_v * sin_l * phi.cos();
-                let n_dot_h = ((nv + mu_l) / (T::lit(2.0) * (T::ONE + v_dot_l)).sqrt()).min(T::ONE);
-                // D V n·l = D / (4 n·v (1 + Λ(n·v) + Λ(n·l))).
-                block = block
-                    + d_charlie(n_dot_h, alpha)
-                        / (T::lit(4.0) * nv * (T::ONE + lambda_v + lambda_sheen(mu_l, alpha)));
+                block = block + view.lobe_cosine_weighted(point.x() + half_cell, phi.cos());
             }
             sum = sum + block;
         }

@@ -377,13 +377,8 @@ fn the_film_reflects_a_share() {
 /// angle, carries the rows nearer, where cos θ₂ has a square-root singularity.
 #[test]
 fn f32_error_away_from_the_critical_angle() {
-    let mut state = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = refshade::inputs::SplitMix64::new(0x1121_D35C);
+    let mut next = || rng.next_f64();
     let (mut far, mut near): (f64, f64) = (0.0, 0.0);
     for _ in 0..300_000 {
         let c = next() as f32;

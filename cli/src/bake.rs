@@ -167,15 +167,7 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
     };
     let lut = match method {
         LutMethod::MonteCarlo { samples } if args.gpu => {
-            // The request is checked before an adapter is looked for.
-            if args.size == 0 || args.size > refshade::lut::LUT_MAX_SIZE {
-                return Err(refshade::lut::LutError::Size(args.size).into());
-            }
-            if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
-                return Err(refshade::lut::LutError::Samples(samples).into());
-            }
-            let gpu =
-                crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string()))?;
+            let gpu = gpu_for_bake(args.size, samples)?;
             gpu.bake_lut(model, args.size, samples)
                 .map_err(|e| CliError::Gpu(e.to_string()))?
         }
@@ -213,6 +205,18 @@ pub fn lut(args: &LutArgs) -> Result<ExitCode, CliError> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// The adapter for a GPU bake of a `size`² table at `samples` per texel, the request
+/// checked first, before an adapter is looked for.
+fn gpu_for_bake(size: usize, samples: u32) -> Result<crate::device::Gpu, CliError> {
+    if size == 0 || size > refshade::lut::LUT_MAX_SIZE {
+        return Err(refshade::lut::LutError::Size(size).into());
+    }
+    if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
+        return Err(refshade::lut::LutError::Samples(samples).into());
+    }
+    crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string()))
+}
+
 /// Light directions per texel of `refshade lut --sheen --gpu` by default: within 3e-6 of the
 /// quadrature at 65,536, 3e-3 at 1,024 (tests/references.rs).
 const SHEEN_GPU_SAMPLES: u32 = 4096;
@@ -226,14 +230,7 @@ fn sheen_lut(args: &LutArgs, out: &Path) -> Result<ExitCode, CliError> {
     }
     let lut = if args.gpu {
         let samples = args.samples.unwrap_or(SHEEN_GPU_SAMPLES);
-        // The request is checked before an adapter is looked for.
-        if args.size == 0 || args.size > refshade::lut::LUT_MAX_SIZE {
-            return Err(refshade::lut::LutError::Size(args.size).into());
-        }
-        if samples == 0 || samples > refshade::ibl::MAX_SAMPLES {
-            return Err(refshade::lut::LutError::Samples(samples).into());
-        }
-        let gpu = crate::device::Gpu::new(None).map_err(|e| CliError::NoAdapter(e.to_string()))?;
+        let gpu = gpu_for_bake(args.size, samples)?;
         gpu.bake_sheen_lut(args.size, samples)
             .map_err(|e| CliError::Gpu(e.to_string()))?
     } else if args.samples.is_some() {

@@ -394,16 +394,7 @@ pub fn lut_to_ktx2(lut: &DfgLut, half: bool) -> Vec<u8> {
     } else {
         ktx2::Format::R32G32_SFLOAT
     };
-    let mut data = Vec::new();
-    for t in &lut.texels {
-        for v in t {
-            if half {
-                data.extend(half::f16::from_f64(*v).to_le_bytes());
-            } else {
-                data.extend((*v as f32).to_le_bytes());
-            }
-        }
-    }
+    let data = float_bytes(lut.texels.iter().flatten().copied(), half);
     ktx2_bytes(format, lut.size, lut.size, &data)
 }
 
@@ -415,18 +406,21 @@ pub fn sheen_to_ktx2(lut: &SheenLut, half: bool) -> Vec<u8> {
     } else {
         ktx2::Format::R32_SFLOAT
     };
-    let data: Vec<u8> = lut
-        .texels
-        .iter()
-        .flat_map(|v| {
-            if half {
-                half::f16::from_f64(*v).to_le_bytes().to_vec()
-            } else {
-                (*v as f32).to_le_bytes().to_vec()
-            }
-        })
-        .collect();
+    let data = float_bytes(lut.texels.iter().copied(), half);
     ktx2_bytes(format, lut.size, lut.size, &data)
+}
+
+/// `values` as little-endian half floats (`half`) or `f32`s, in order.
+fn float_bytes(values: impl Iterator<Item = f64>, half: bool) -> Vec<u8> {
+    let mut data = Vec::new();
+    for v in values {
+        if half {
+            data.extend(half::f16::from_f64(v).to_le_bytes());
+        } else {
+            data.extend((v as f32).to_le_bytes());
+        }
+    }
+    data
 }
 
 /// A KTX2 file of one 2D level of `format` holding `data`.

@@ -13,10 +13,10 @@
 use std::f64::consts::PI;
 
 use super::{bake_rows, LutError, LUT_MAX_SIZE};
-use crate::brdf::{d_charlie, MIN_SHADE_ROUGHNESS};
+use crate::brdf::MIN_SHADE_ROUGHNESS;
 use crate::quadrature::gauss_legendre;
 use crate::real::Alpha;
-use crate::sheen::lambda_sheen;
+use crate::sheen::SheenView;
 
 /// Points per panel of the baker's Gauss-Legendre rule.
 pub const SHEEN_QUADRATURE_ORDER: usize = 16;
@@ -35,25 +35,17 @@ const PHI_PANELS: usize = 4;
 pub fn sheen_albedo_quadrature(n_dot_v: f64, sheen_roughness: f64, order: usize) -> f64 {
     let mu_v = n_dot_v.clamp(1e-4, 1.0);
     let r = sheen_roughness.clamp(MIN_SHADE_ROUGHNESS, 1.0);
-    let alpha = Alpha(r * r);
+    let view = SheenView::new(mu_v, Alpha(r * r));
     let rule = gauss_legendre(order.clamp(1, 64));
-    let sin_v = ((1.0 - mu_v) * (1.0 + mu_v)).sqrt();
-    let lambda_v = lambda_sheen::<f64>(mu_v, alpha);
     let phi_breaks: Vec<f64> = (0..=PHI_PANELS)
         .map(|k| PI * k as f64 / PHI_PANELS as f64)
         .collect();
+    let mu_nodes = crate::quadrature::panel_nodes(&MU_BREAKS, &rule);
     let mut sum = 0.0;
     for (phi, w_phi) in crate::quadrature::panel_nodes(&phi_breaks, &rule) {
         let cos_phi = phi.cos();
-        for (mu_l, w_mu) in crate::quadrature::panel_nodes(&MU_BREAKS, &rule) {
-            let sin_l = ((1.0 - mu_l) * (1.0 + mu_l)).sqrt();
-            // |v + l|² = 2 + 2 v·l; h·n = (n·v + n·l) / |v + l|.
-            let v_dot_l = mu_v * mu_l + sin_v * sin_l * cos_phi;
-            let n_dot_h = (mu_v + mu_l) / (2.0 + 2.0 * v_dot_l).sqrt();
-            // D V n·l with V = 1 / ((1 + Λ(n·v) + Λ(n·l)) 4 n·v n·l).
-            let lobe = d_charlie::<f64>(n_dot_h.min(1.0), alpha)
-                / (4.0 * mu_v * (1.0 + lambda_v + lambda_sheen::<f64>(mu_l, alpha)));
-            sum += w_phi * w_mu * lobe;
+        for &(mu_l, w_mu) in &mu_nodes {
+            sum += w_phi * w_mu * view.lobe_cosine_weighted(mu_l, cos_phi);
         }
     }
     // Both halves of the azimuth.
