@@ -174,20 +174,43 @@ fn specular_cook_torrance(f0: vec3<f32>, n_dot_v: f32, n_dot_l: f32, n_dot_h: f3
     return fresnel_schlick(f0, v_dot_h) * refshade_cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness);
 }
 
+// F and kd = (1 - F)(1 - m) of the metallic-roughness mix, for a dielectric of f0 `df0` and
+// f90 `df90` (0.04 and 1 in the core model) and a metal of f0 albedo: one Schlick term of
+// f0 = mix(df0, albedo, m), f90 = df90 (1 - m) + m (exactly 1 at df90 = 1), all as
+// non-negative terms (no cancellation for dark metals, weak speculars or at grazing v.h);
+// the core model's bits at (0.04, 1).
+struct RefshadeFresnelWeights {
+    f: vec3<f32>,
+    kd: vec3<f32>,
+}
+
+fn refshade_metallic_fresnel(albedo: vec3<f32>, metallic: f32, df0: vec3<f32>, df90: f32, v_dot_h: f32) -> RefshadeFresnelWeights {
+    let m = saturate(metallic);
+    let d = saturate(df0);
+    let f0 = d * (1.0 - m) + albedo * m;
+    let f90_d = saturate(df90);
+    let missing = (1.0 - f90_d) * (1.0 - m);
+    let c = saturate(v_dot_h);
+    let f = fresnel_schlick_f90(f0, f90_d * (1.0 - m) + m, c);
+    // 1 - F = (1 - f0)(1 - (1 - c)^5) + (1 - f90)(1 - c)^5, 1 - f0 = mix(1 - df0, 1 - albedo, m).
+    let one_minus_f0 = (vec3<f32>(1.0) - d) * (1.0 - m) + (vec3<f32>(1.0) - albedo) * m;
+    let kd = one_minus_f0 * (refshade_one_minus_pow5_complement(c) * (1.0 - m)) + vec3<f32>(missing * refshade_pow5(1.0 - c) * (1.0 - m));
+    return RefshadeFresnelWeights(f, kd);
+}
+
 // Metallic-roughness BRDF: f0 = mix(0.04, albedo, metallic),
 // f0 = mix(0.04, albedo, metallic); kd = (1 − F)(1 − metallic); kd · albedo/π + specular  [Karis 2013]
 // kd = (1 - F)(1 - metallic), f = kd albedo/pi + specular
 fn brdf_metallic_roughness(albedo: vec3<f32>, metallic: f32, roughness: f32, n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, v_dot_h: f32) -> vec3<f32> {
+    return brdf_metallic_roughness_specular(albedo, metallic, roughness, vec3<f32>(0.04), 1.0, n_dot_v, n_dot_l, n_dot_h, v_dot_h);
+}
+
+// The metallic-roughness BRDF with KHR_materials_specular's dielectric: f0 = s f0_dielectric,
+// f90 = s; the core model's bits at (0.04, 1).
+// f0 = mix(s f0_d, albedo, m), f90 = mix(s, 1, m); kd = (1 − F)(1 − m); kd · albedo/π + F D G / (4 n·v n·l)  [Karis 2013; Khronos KHR_materials_specular]
+fn brdf_metallic_roughness_specular(albedo: vec3<f32>, metallic: f32, roughness: f32, f0_dielectric: vec3<f32>, specular: f32, n_dot_v: f32, n_dot_l: f32, n_dot_h: f32, v_dot_h: f32) -> vec3<f32> {
     let base = saturate(albedo);
-    let m = saturate(metallic);
-    let dielectric = 0.04;
-    // mix(0.04, albedo, metallic) as two non-negative terms: no cancellation for dark metals.
-    let f0 = vec3<f32>(dielectric * (1.0 - m)) + base * m;
-    let c = saturate(v_dot_h);
-    let f = fresnel_schlick(f0, c);
-    // kd = (1 - F)(1 - metallic) with 1 - F = (1 - f0)(1 - (1 - c)^5) and
-    // 1 - f0 = mix(1 - 0.04, 1 - albedo, metallic): no cancellation at grazing v.h.
-    let one_minus_f0 = vec3<f32>(1.0 - dielectric) * (1.0 - m) + (vec3<f32>(1.0) - base) * m;
-    let kd = one_minus_f0 * (refshade_one_minus_pow5_complement(c) * (1.0 - m));
-    return kd * diffuse_lambert(base) + f * refshade_cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness);
+    let s = saturate(specular);
+    let w = refshade_metallic_fresnel(base, metallic, saturate(f0_dielectric) * s, s, v_dot_h);
+    return w.kd * diffuse_lambert(base) + w.f * refshade_cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness);
 }

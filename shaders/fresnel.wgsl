@@ -10,9 +10,19 @@ const REFSHADE_ETA_MIN: f32 = 1e-4;
 // The largest extinction coefficient k: 4 n^2 k^2 stays finite at REFSHADE_IOR_MAX.
 const REFSHADE_EXTINCTION_MAX: f32 = 1e4;
 
-// Normal-incidence reflectance from an index of refraction, ior clamped to [1, 1e4].
+// Normal-incidence reflectance from an index of refraction, ior clamped to [1, 1e4]; 0.04
+// exactly at the default 1.5, the core model's f0 (the quotient squared is not).
 // ((ior − 1) / (ior + 1))²  [Khronos KHR_materials_ior; Fresnel 1823 at normal incidence]
 fn f0_from_ior(ior: f32) -> f32 {
+    if ior == 1.5 {
+        return 0.04;
+    }
+    return refshade_f0_quotient(ior);
+}
+
+// ((n - 1) / (n + 1))^2, n clamped to [1, 1e4]: f0_from_ior without the default's exact 0.04
+// (the film of iridescence.wgsl compares its base against this).
+fn refshade_f0_quotient(ior: f32) -> f32 {
     let n = clamp(ior, 1.0, REFSHADE_IOR_MAX);
     let r = (n - 1.0) / (n + 1.0);
     return r * r;

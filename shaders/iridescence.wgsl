@@ -80,7 +80,7 @@ fn fresnel_iridescence(
     let opd = 2.0 * d * sqrt(g);
     // The base's index is below the film's where its f0 is below the film's own f0 (the
     // comparison in f0, where it does not round as the index does).
-    let film_f0 = f0_from_ior(n2);
+    let film_f0 = refshade_f0_quotient(n2);
     // Film to base: the base's index from its f0 against air, per channel.
     let f0 = clamp(base_f0, vec3<f32>(0.0), vec3<f32>(REFSHADE_BASE_F0_MAX));
     let s = sqrt(f0);

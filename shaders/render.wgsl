@@ -21,13 +21,16 @@ struct Frame {
 }
 
 // A sphere; maps0 = (base colour, packed metallic-roughness, normal, emissive), maps1 =
-// (occlusion, opacity, metallic, roughness): texture indices, -1 for a missing map.
+// (occlusion, opacity, metallic, roughness), maps2 = (clear coat, sheen, specular,
+// transmission), maps3 = (iridescence, anisotropy, -, -): texture indices, -1 for a missing map.
 struct Object {
     center: vec3<f32>,
     radius: f32,
     factors: MaterialFactors,
     maps0: vec4<i32>,
     maps1: vec4<i32>,
+    maps2: vec4<i32>,
+    maps3: vec4<i32>,
     uv_scale: vec2<f32>,
     transparent: u32,
     _pad: u32,
@@ -146,6 +149,21 @@ fn refshade_sample_lut(uv: vec2<f32>) -> vec2<f32> {
     return refshade_bilinear(frame.first_env_grid + frame.level_count, uv).xy;
 }
 
+// The sheen table's E at (n.v, r_s): the grid after the LUT.
+fn refshade_sample_sheen(n_dot_v: f32, sheen_roughness: f32) -> f32 {
+    return refshade_bilinear(frame.first_env_grid + frame.level_count + 1u, dfg_lut_uv(n_dot_v, sheen_roughness)).x;
+}
+
+// The roughness clamped as the shading functions clamp it.
+fn refshade_shade_roughness(r: f32) -> f32 {
+    return clamp(r, REFSHADE_MIN_SHADE_ROUGHNESS, 1.0);
+}
+
+// reflect(-v, n), unit.
+fn refshade_reflect_view(n: vec3<f32>, v: vec3<f32>) -> vec3<f32> {
+    return refshade_normalize_or(n * (2.0 * dot(n, v)) - v, n);
+}
+
 // The unit ray direction through the continuous pixel position (px, py).
 fn refshade_ray_direction(px: f32, py: f32) -> vec3<f32> {
     let sx = 2.0 * px / f32(frame.width) - 1.0;
@@ -213,26 +231,65 @@ fn refshade_shade_hit(s: Object, x: f32, y: f32, d: vec3<f32>, t: f32) -> vec4<f
     // Every map multiplies: the packed map's B and G by the separate maps' R.
     let metallic = mr.x * refshade_map(s.maps1.z, uv, white).x;
     let roughness = mr.y * refshade_map(s.maps1.w, uv, white).x;
-    let texels = MaterialTexels(base.xyz, base.w, metallic, roughness, emissive.xyz, refshade_map(s.maps1.x, uv, white).x, refshade_map(s.maps1.y, uv, white).x);
+    let coat = refshade_map(s.maps2.x, uv, white);
+    let sheen = refshade_map(s.maps2.y, uv, white);
+    let specular = refshade_map(s.maps2.z, uv, white);
+    let transmission = refshade_map(s.maps2.w, uv, white);
+    let iridescence = refshade_map(s.maps3.x, uv, white);
+    let anisotropy = refshade_map(s.maps3.y, uv, vec4<f32>(1.0, 0.5, 1.0, 1.0));
+    let texels = MaterialTexels(base.xyz, base.w, metallic, roughness, emissive.xyz, refshade_map(s.maps1.x, uv, white).x, refshade_map(s.maps1.y, uv, white).x,
+        specular.w, specular.xyz, coat.x, coat.y, sheen.xyz, sheen.w, anisotropy.xyz, iridescence.x, iridescence.y, transmission.x, transmission.y);
     let options = frame.options;
-    let surface = resolve_material(s.factors, texels, options.transfer);
+    var surface = resolve_material(s.factors, texels, options.transfer);
+    // The coat keeps the geometric normal; the tangent runs along increasing u, (-z, 0, x).
+    surface.clearcoat_normal = n0;
+    surface.tangent = vec3<f32>(-n0.z, 0.0, n0.x);
     let n = perturb_normal(n0, dp_dx, dp_dy, duv_dx, duv_dy, normal.xyz, frame.green);
     let v = -d;
-    let r = clamp(surface.roughness, REFSHADE_MIN_SHADE_ROUGHNESS, 1.0);
+    let r = refshade_shade_roughness(surface.roughness);
     let lod = roughness_to_lod(r, frame.level_count);
-    let reflected = n * (2.0 * dot(n, v)) - v;
+    let bent = anisotropic_bent_normal(surface, n, v);
     let n_dot_v = clamp(dot(n, v), REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
     let c = frame.sh;
-    let indirect = IndirectLight(
-        refshade_sample_environment(refshade_normalize_or(reflected, n), lod),
+    var indirect = indirect_light(
+        refshade_sample_environment(refshade_reflect_view(bent, v), lod),
         sh9_irradiance(n, c[0].xyz, c[1].xyz, c[2].xyz, c[3].xyz, c[4].xyz, c[5].xyz, c[6].xyz, c[7].xyz, c[8].xyz),
         refshade_sample_lut(dfg_lut_uv(n_dot_v, r)),
     );
+    if surface.clearcoat > 0.0 {
+        let n_c = surface.clearcoat_normal;
+        let r_c = refshade_shade_roughness(surface.clearcoat_roughness);
+        let n_c_dot_v = clamp(dot(n_c, v), REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
+        indirect.clearcoat_prefiltered = refshade_sample_environment(refshade_reflect_view(n_c, v), roughness_to_lod(r_c, frame.level_count));
+        indirect.clearcoat_dfg = refshade_sample_lut(dfg_lut_uv(n_c_dot_v, r_c));
+    }
+    let has_sheen = dot(surface.sheen_color, surface.sheen_color) > 0.0;
+    var sheen_v = 0.0;
+    if has_sheen {
+        let r_s = refshade_shade_roughness(surface.sheen_roughness);
+        indirect.sheen_prefiltered = refshade_sample_environment(refshade_reflect_view(n, v), roughness_to_lod(r_s, frame.level_count));
+        sheen_v = refshade_sample_sheen(n_dot_v, surface.sheen_roughness);
+        indirect.sheen_albedo = sheen_v;
+    }
+    if surface.transmission > 0.0 {
+        // Through a volume the ray refracts on entry; a thin wall lets it go straight on.
+        var through = d;
+        if surface.thickness > 0.0 {
+            through = refshade_normalize_or(refraction_direction(v, n, 1.0 / surface.ior), d);
+        }
+        let narrowed = refshade_shade_roughness(surface.roughness * saturate(2.0 * surface.ior - 2.0));
+        indirect.transmitted = refshade_sample_environment(through, roughness_to_lod(narrowed, frame.level_count));
+    }
     // The one pass over the lights, leaving at the count (shade.rs's shade_lights).
     var direct = vec3<f32>(0.0);
     let count = min(lights.count, REFSHADE_MAX_LIGHTS);
     for (var i = 0u; i < count; i++) {
-        direct += shade_light(surface, n, v, light_incidence(lights.lights[i], position, options.transfer));
+        let incidence = light_incidence(lights.lights[i], position, options.transfer);
+        var sheen_l = 0.0;
+        if has_sheen {
+            sheen_l = refshade_sample_sheen(saturate(dot(n, incidence.l)), surface.sheen_roughness);
+        }
+        direct += shade_light(surface, n, v, incidence, vec2<f32>(sheen_v, sheen_l));
     }
     return shade_fragment(surface, n, v, indirect, direct, options);
 }

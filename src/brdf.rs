@@ -266,7 +266,7 @@ catalogue! {
     /// G / (4 n·v n·l) is computed as 1 / (4 (n·v (1 − k) + k)(n·l (1 − k) + k)), which equals
     /// it for n·l > 0 and stays finite (its limit) at n·l = 0.
     #[inline]
-    fn cook_torrance_dv<T: Real>(n_dot_v: T, n_dot_l: T, n_dot_h: T, roughness: Roughness<T>) -> T {
+    pub(crate) fn cook_torrance_dv<T: Real>(n_dot_v: T, n_dot_l: T, n_dot_h: T, roughness: Roughness<T>) -> T {
         let r = Roughness(roughness.0.clamp_to(T::lit(MIN_SHADE_ROUGHNESS), T::ONE));
         let nv = n_dot_v.clamp_to(T::lit(MIN_SHADE_N_DOT_V), T::ONE);
         let nl = n_dot_l.saturate();
@@ -313,20 +313,82 @@ catalogue! {
         #[Cosine] n_dot_h: T,
         #[Cosine] v_dot_h: T,
     ) -> T::Vec3 {
+        brdf_metallic_roughness_specular(
+            albedo,
+            metallic,
+            roughness,
+            T::Vec3::splat(T::lit(0.04)),
+            T::ONE,
+            n_dot_v,
+            n_dot_l,
+            n_dot_h,
+            v_dot_h,
+        )
+    }
+
+    /// [`brdf_metallic_roughness`] with KHR_materials_specular's dielectric: its f0 is
+    /// `specular` · `f0_dielectric` (min(f0_from_ior(ior) · specular colour, 1), see
+    /// `fresnel::dielectric_f0`) and its f90 `specular`, so f0 = mix(specular · f0_d,
+    /// albedo, metallic) and f90 = mix(specular, 1, metallic); kd = (1 − F)(1 − metallic).
+    /// At (0.04, 1) it is `brdf_metallic_roughness`, bit for bit.
+    ///
+    /// Shade-level: albedo, metallic, f0_dielectric and specular are clamped to `[0, 1]`, and
+    /// the specular lobe clamps as [`specular_cook_torrance`].
+    #[entry(formula = "f0 = mix(s f0_d, albedo, m), f90 = mix(s, 1, m); kd = (1 − F)(1 − m); kd · albedo/π + F D G / (4 n·v n·l)",
+            source = "Karis 2013; Khronos KHR_materials_specular", tolerance = Tolerance::ulp(16.0))]
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn brdf_metallic_roughness_specular<T: Real>(
+        #[Reflectance] albedo: T::Vec3,
+        #[Reflectance] metallic: T,
+        #[Roughness] roughness: Roughness<T>,
+        #[Reflectance] f0_dielectric: T::Vec3,
+        #[Reflectance] specular: T,
+        #[Cosine] n_dot_v: T,
+        #[Cosine] n_dot_l: T,
+        #[Cosine] n_dot_h: T,
+        #[Cosine] v_dot_h: T,
+    ) -> T::Vec3 {
         let albedo = albedo.saturate();
-        let metallic = metallic.saturate();
-        let dielectric = T::lit(0.04);
-        // mix(0.04, albedo, metallic) as two non-negative terms: 0.04 + (albedo − 0.04) m would
-        // cancel for dark metals.
-        let f0 = T::Vec3::splat(dielectric * (T::ONE - metallic)) + albedo * metallic;
-        let c = v_dot_h.saturate();
-        let f = fresnel_schlick(f0, c);
-        // kd = (1 − F)(1 − metallic), with 1 − F = (1 − f0)(1 − (1 − c)⁵) and
-        // 1 − f0 = mix(1 − 0.04, 1 − albedo, metallic): products and sums of non-negative terms,
-        // where 1 − F itself would cancel at grazing v·h.
-        let one_minus_f0 = T::Vec3::splat(T::ONE - dielectric) * (T::ONE - metallic)
-            + (T::Vec3::splat(T::ONE) - albedo) * metallic;
-        let kd = one_minus_f0 * (one_minus_pow5_complement(c) * (T::ONE - metallic));
+        let s = specular.saturate();
+        let (f, kd) = metallic_fresnel::<T>(albedo, metallic, f0_dielectric.saturate() * s, s, v_dot_h);
         kd * diffuse_lambert::<T>(albedo) + f * cook_torrance_dv(n_dot_v, n_dot_l, n_dot_h, roughness)
     }
+}
+
+/// The Fresnel term F and the diffuse weight kd = (1 − F)(1 − metallic) of the
+/// metallic-roughness mix, for a dielectric of f0 `dielectric_f0` and f90 `dielectric_f90`
+/// (0.04 and 1 in the core model; KHR_materials_specular's weighted f0 and strength) and a
+/// metal of f0 `albedo` (in `[0, 1]³`) and f90 1. Schlick's F is linear in (f0, f90), so
+/// the mix of the two Fresnel terms is one Schlick term of f0 = mix(f0_d, albedo, m) and
+/// f90 = mix(f90_d, 1, m), each written as non-negative terms: mix(0.04, albedo, m) as
+/// 0.04 + (albedo − 0.04) m would cancel for dark metals, and f90 as f90_d (1 − m) + m,
+/// where 1 − (1 − f90_d)(1 − m) would cancel for a weak dielectric specular (1.3% off at
+/// f90_d = 0, m = 1e-6). At f90_d = 1 it is (1 − m) + m, exactly 1 in round-to-nearest.
+/// 1 − F = (1 − f0)(1 − (1 − c)⁵) + (1 − f90)(1 − c)⁵, with 1 − f0 = mix(1 − f0_d,
+/// 1 − albedo, m) and 1 − f90 = (1 − f90_d)(1 − m): no term cancels at grazing c, where
+/// 1 − F itself would. At (0.04, 1) every operation is the core model's or adds an exact
+/// 0, so the result is its bits.
+#[inline]
+pub(crate) fn metallic_fresnel<T: Real>(
+    albedo: T::Vec3,
+    metallic: T,
+    dielectric_f0: T::Vec3,
+    dielectric_f90: T,
+    v_dot_h: T,
+) -> (T::Vec3, T::Vec3) {
+    let metallic = metallic.saturate();
+    let dielectric_f0 = dielectric_f0.saturate();
+    let f0 = dielectric_f0 * (T::ONE - metallic) + albedo * metallic;
+    let f90_d = dielectric_f90.saturate();
+    // 1 − f90, and f90 = f90_d (1 − m) + m, each without cancellation.
+    let missing = (T::ONE - f90_d) * (T::ONE - metallic);
+    let f90 = f90_d * (T::ONE - metallic) + metallic;
+    let c = v_dot_h.saturate();
+    let f = fresnel_schlick_f90(f0, f90, c);
+    let one_minus_f0 = (T::Vec3::splat(T::ONE) - dielectric_f0) * (T::ONE - metallic)
+        + (T::Vec3::splat(T::ONE) - albedo) * metallic;
+    let kd = one_minus_f0 * (one_minus_pow5_complement(c) * (T::ONE - metallic))
+        + T::Vec3::splat(missing * pow5(T::ONE - c) * (T::ONE - metallic));
+    (f, kd)
 }

@@ -46,15 +46,19 @@ catalogue! {
     /// Normal-incidence reflectance of a dielectric of index `ior` in air,
     /// f0 = ((ior − 1) / (ior + 1))² (KHR_materials_ior).
     ///
-    /// `ior` is clamped to `[1, IOR_MAX]`: the extension's indices are at least 1 (1.5, its
-    /// default, gives 0.04); NaN reads as 1 (f0 = 0).
+    /// `ior` is clamped to `[1, IOR_MAX]`: the extension's indices are at least 1; NaN reads
+    /// as 1 (f0 = 0). At 1.5, the extension's default, it returns 0.04 correctly rounded,
+    /// the core model's f0, so that a material without KHR_materials_ior shades bit for bit
+    /// as the core model does on every device (the quotient squared rounds to 0.040000003 in
+    /// `f32`, and a GPU's division is not correctly rounded).
     #[entry(formula = "((ior − 1) / (ior + 1))²",
             source = "Khronos KHR_materials_ior; Fresnel 1823 at normal incidence", tolerance = Tolerance::ulp(4.0))]
     #[inline]
     pub fn f0_from_ior<T: Real>(#[Ior] ior: T) -> T {
-        let n = ior.clamp_to(T::ONE, T::lit(IOR_MAX));
-        let r = (n - T::ONE) / (n + T::ONE);
-        r * r
+        if ior == T::lit(DEFAULT_IOR) {
+            return T::lit(0.04);
+        }
+        f0_quotient(ior)
     }
 
     /// The dielectric f0 of KHR_materials_specular,
@@ -171,6 +175,17 @@ catalogue! {
         let dip = b * (mu * y3 * y3);
         (fresnel_schlick(f0, mu) - dip).map(|f| f.max(T::ZERO))
     }
+}
+
+/// ((n − 1) / (n + 1))² with n clamped to `[1, IOR_MAX]`: [`f0_from_ior`] without its
+/// default's correctly rounded 0.04. The iridescent film compares its base's f0 against
+/// this, where `f32` and `f64` then agree that glTF's default dielectric lies below a film
+/// of index 1.5 (both round the quotient's square above 0.04).
+#[inline]
+pub(crate) fn f0_quotient<T: Real>(ior: T) -> T {
+    let n = ior.clamp_to(T::ONE, T::lit(IOR_MAX));
+    let r = (n - T::ONE) / (n + T::ONE);
+    r * r
 }
 
 /// η² − sin² θ_i (η² cos² θ_t), from whichever of η² − s² and (η − 1)(η + 1) + c² rounds

@@ -11,7 +11,7 @@
 
 use crate::brdf::{one_minus_pow5_complement, pow5};
 use crate::catalogue::declare::catalogue;
-use crate::fresnel::{f0_from_ior, CRITICAL_ANGLE_ABS, IOR_MAX};
+use crate::fresnel::{f0_quotient, CRITICAL_ANGLE_ABS, IOR_MAX};
 use crate::real::{Components, Real, Vector3};
 use core::f64::consts::{PI, TAU};
 
@@ -182,7 +182,7 @@ catalogue! {
         // The film's own f0 against air: the base's index is below the film's exactly where
         // its f0 is below this (compared in f0, where f32 and f64 agree at glTF's default
         // dielectric under a film of index 1.5, rather than in the rounded index).
-        let film_f0 = f0_from_ior(n2);
+        let film_f0 = f0_quotient(n2);
         let pi = T::lit(PI);
         let channel = |f0: T| {
             // The film-base interface, the base's index from its f0 against air.

@@ -80,9 +80,10 @@ modules! {
     /// `light.wgsl`: punctual lights, their falloffs and the light list.
     Light = "light" needs [Color, Normal],
     /// `material.wgsl`: material factors, texels and the linear surface.
-    Material = "material" needs [Color],
-    /// `shade.wgsl`: the per-fragment model, indirect + direct + emission, tone mapped.
-    Shade = "shade" needs [Color, Tonemap, Brdf, Ibl, Normal, Light, Material],
+    Material = "material" needs [Color, Fresnel, Iridescence],
+    /// `shade.wgsl`: the per-fragment model with glTF's material extensions, indirect +
+    /// direct + emission, tone mapped.
+    Shade = "shade" needs [Color, Tonemap, Brdf, Fresnel, Anisotropy, Clearcoat, Ibl, Sheen, Normal, Transmission, Iridescence, Light, Material],
     /// `blend.wgsl`: the blend equations of alpha compositing.
     Blend = "blend" needs [],
 }
@@ -108,6 +109,8 @@ pub const COMPOSITE: &[&str] = &[
     "resolve_material",
     "shade_light",
     "shade_indirect",
+    "indirect_light",
+    "anisotropic_bent_normal",
     "shade_radiance",
     "shade_fragment",
 ];

@@ -27,6 +27,15 @@ fn srgb_decode(c: f64) -> f64 {
 mod common;
 use common::strategies::{rgb, unit};
 
+/// The surface of glTF's default material: every extension absent.
+fn core_surface() -> MaterialSurface<f64> {
+    resolve_material(
+        &MaterialFactors::default(),
+        &neutral_material_texels(),
+        Transfer::Linear,
+    )
+}
+
 proptest! {
     #[test]
     fn resolve_material_multiplies_decoded_factors_and_texels(
@@ -36,10 +45,11 @@ proptest! {
     ) {
         let factors = MaterialFactors::<f64> {
             base_color: base, base_alpha, emissive, metallic, roughness, emissive_strength: strength,
+            ..MaterialFactors::default()
         };
         let texels = MaterialTexels::<f64> {
             base_color: tex_base, base_alpha: tex_alpha, metallic: tex_m, roughness: tex_r,
-            emissive: tex_e, occlusion, opacity,
+            emissive: tex_e, occlusion, opacity, ..neutral_material_texels()
         };
         let s = resolve_material(&factors, &texels, Transfer::ALL[code as usize]);
         let decode = |c: f64| match code { 0 => c.powf(2.2), 1 => srgb_decode(c), _ => c };
@@ -63,11 +73,12 @@ proptest! {
         let bias = bias_share * (1.0 - scale);
         let surface = MaterialSurface::<f64> {
             albedo: DVec3::ONE, alpha: 1.0, metallic, roughness, emissive: DVec3::ZERO, occlusion: 1.0,
+            ..core_surface()
         };
         let v = DVec3::new((1.0 - n_dot_v * n_dot_v).sqrt(), 0.0, n_dot_v);
-        let indirect = IndirectLight::<f64> {
-            prefiltered: DVec3::ONE, irradiance: DVec3::splat(std::f64::consts::PI), dfg: DVec2::new(scale, bias),
-        };
+        let indirect = IndirectLight::<f64>::new(
+            DVec3::ONE, DVec3::splat(std::f64::consts::PI), DVec2::new(scale, bias),
+        );
         let out = shade_indirect(&surface, DVec3::Z, v, &indirect, Scattering::Multiple);
         prop_assert!((out - DVec3::ONE).abs().max_element() <= 1e-12, "{:?}", out);
     }
@@ -80,10 +91,10 @@ proptest! {
         // LearnOpenGL's IBL ambient, transcribed: kS = F_roughness, kD = (1 - kS)(1 - m),
         // (kD albedo irradiance / pi + prefiltered (F scale + bias)) ao.
         let surface = MaterialSurface::<f64> {
-            albedo, alpha: 1.0, metallic, roughness, emissive: DVec3::ZERO, occlusion,
+            albedo, alpha: 1.0, metallic, roughness, emissive: DVec3::ZERO, occlusion, ..core_surface()
         };
         let v = DVec3::new((1.0 - n_dot_v * n_dot_v).sqrt(), 0.0, n_dot_v);
-        let indirect = IndirectLight::<f64> { prefiltered: pre, irradiance: irr, dfg: DVec2::new(scale, bias) };
+        let indirect = IndirectLight::<f64>::new(pre, irr, DVec2::new(scale, bias));
         let out = shade_indirect(&surface, DVec3::Z, v, &indirect, Scattering::Single);
         let r = roughness.clamp(0.045, 1.0);
         for k in 0..3 {
@@ -174,7 +185,7 @@ fn shade_light_is_the_brdf_times_irradiance_times_cosine() {
         l,
         radiance: DVec3::new(2.0, 3.0, 4.0),
     };
-    let out = shade_light(&surface, n, v, &incidence);
+    let out = shade_light(&surface, n, v, &incidence, DVec2::ZERO);
     let h = (v + l).normalize();
     let f = refshade::brdf::brdf_metallic_roughness::<f64>(
         surface.albedo,
@@ -193,7 +204,10 @@ fn shade_light_is_the_brdf_times_irradiance_times_cosine() {
     );
     // From below the surface: nothing.
     let below = refshade::light::Incidence { l: -l, ..incidence };
-    assert_eq!(shade_light(&surface, n, v, &below), DVec3::ZERO);
+    assert_eq!(
+        shade_light(&surface, n, v, &below, DVec2::ZERO),
+        DVec3::ZERO
+    );
 }
 
 const HOSTILE: [f32; 9] = [
@@ -214,15 +228,41 @@ fn hostile_inputs_give_finite_fragments() {
     let mut cases = 0;
     let mut rng = refshade::inputs::SplitMix64::new(7);
     let mut pick = || HOSTILE[rng.below(HOSTILE.len())];
-    for _ in 0..20_000 {
+    for k in 0..20_000 {
         let v3 = |p: &mut dyn FnMut() -> f32| Vec3::new(p(), p(), p());
-        let factors = MaterialFactors::<f32> {
+        let core = MaterialFactors::<f32> {
             base_color: v3(&mut pick),
             base_alpha: pick(),
             emissive: v3(&mut pick),
             metallic: pick(),
             roughness: pick(),
             emissive_strength: pick(),
+            ..MaterialFactors::default()
+        };
+        // Every other material has every extension, hostile too.
+        let factors = if k % 2 == 0 {
+            core
+        } else {
+            MaterialFactors::<f32> {
+                ior: pick(),
+                specular: pick(),
+                specular_color: v3(&mut pick),
+                clearcoat: pick(),
+                clearcoat_roughness: pick(),
+                sheen_color: v3(&mut pick),
+                sheen_roughness: pick(),
+                anisotropy_strength: pick(),
+                anisotropy_rotation: pick(),
+                iridescence: pick(),
+                iridescence_ior: pick(),
+                iridescence_thickness_min: pick(),
+                iridescence_thickness_max: pick(),
+                transmission: pick(),
+                thickness: pick(),
+                attenuation_distance: pick(),
+                attenuation_color: v3(&mut pick),
+                ..core
+            }
         };
         let texels = MaterialTexels::<f32> {
             base_color: v3(&mut pick),
@@ -232,6 +272,17 @@ fn hostile_inputs_give_finite_fragments() {
             emissive: v3(&mut pick),
             occlusion: pick(),
             opacity: pick(),
+            specular: pick(),
+            specular_color: v3(&mut pick),
+            clearcoat: pick(),
+            clearcoat_roughness: pick(),
+            sheen_color: v3(&mut pick),
+            sheen_roughness: pick(),
+            anisotropy: v3(&mut pick),
+            iridescence: pick(),
+            iridescence_thickness: pick(),
+            transmission: pick(),
+            thickness: pick(),
         };
         let light = PunctualLight::<f32> {
             position: v3(&mut pick),
@@ -247,11 +298,32 @@ fn hostile_inputs_give_finite_fragments() {
             prefiltered: v3(&mut pick),
             irradiance: v3(&mut pick),
             dfg: Vec2::new(pick(), pick()),
+            clearcoat_prefiltered: v3(&mut pick),
+            clearcoat_dfg: Vec2::new(pick(), pick()),
+            sheen_prefiltered: v3(&mut pick),
+            sheen_albedo: pick(),
+            transmitted: v3(&mut pick),
         };
-        let surface = resolve_material(&factors, &texels, Transfer::Gamma);
+        let mut surface = resolve_material(&factors, &texels, Transfer::Gamma);
+        surface.tangent = v3(&mut pick);
+        surface.clearcoat_normal = v3(&mut pick);
         // Unit n and v, as the functions require; everything else hostile.
         let (n, v) = (Vec3::Z, Vec3::new(0.6, 0.0, 0.8));
-        let direct = shade_lights(&surface, n, v, v3(&mut pick), &[light; 3], Transfer::Gamma);
+        let (e_v, e_l) = (pick(), pick());
+        let direct = shade_lights(
+            &surface,
+            n,
+            v,
+            v3(&mut pick),
+            &[light; 3],
+            Transfer::Gamma,
+            e_v,
+            |_| e_l,
+        );
+        let bent = refshade::shade::anisotropic_bent_normal(&surface, n, v);
+        if !bent.is_finite() {
+            bad += 1;
+        }
         for options in [
             ShadeOptions::default(),
             ShadeOptions {

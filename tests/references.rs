@@ -463,6 +463,22 @@ fn references() -> Vec<(&'static str, Reference)> {
                 })
                 .collect()
         }),
+        ("brdf_metallic_roughness_specular", |r, _| {
+            let (m, rough) = (r[3], r[4]);
+            let (f0d, s) = ([r[5], r[6], r[7]], r[8]);
+            let (nv, nl, nh, vh) = (r[9], r[10].max(1e-300), r[11], r[12]);
+            // D G / (4 n·v n·l): the Cook-Torrance term at f0 = 1, where Schlick's F is 1.
+            let dg = cook_torrance(1.0, nv, nl, nh, vh, rough);
+            (0..3)
+                .map(|c| {
+                    let albedo = r[c];
+                    let f0 = s * f0d[c] * (1.0 - m) + albedo * m;
+                    let f90 = s * (1.0 - m) + m;
+                    let f = schlick(f0, f90, vh);
+                    (1.0 - f) * (1.0 - m) * albedo / PI + f * dg
+                })
+                .collect()
+        }),
         ("gamma_to_linear", |r, _| vec![r[0].powf(2.2)]),
         ("linear_to_gamma", |r, _| vec![r[0].powf(1.0 / 2.2)]),
         ("srgb_to_linear", |r, _| {
@@ -645,6 +661,18 @@ fn references() -> Vec<(&'static str, Reference)> {
         ("encode_color", |r, u| encode(&r[..3], u[0])),
         ("tonemap", |r, u| tonemap(&r[..3], u[0])),
         ("metallic_roughness_from_packed", |r, _| vec![r[2], r[1]]),
+        ("anisotropy_direction", |r, _| {
+            // The rotation as a complex multiplication: (x + iy) e^{iθ}.
+            let d = (r[0] * 2.0 - 1.0, r[1] * 2.0 - 1.0);
+            let (s, c) = r[3].sin_cos();
+            let (x, y) = (d.0 * c - d.1 * s, d.0 * s + d.1 * c);
+            let len = x.hypot(y);
+            if len == 0.0 {
+                vec![1.0, 0.0]
+            } else {
+                vec![x / len, y / len]
+            }
+        }),
         ("display_color", |r, u| {
             encode(&tonemap(&r[..3], u[0]), u[1])
         }),

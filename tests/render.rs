@@ -12,7 +12,8 @@ use refshade::shade::Scattering;
 
 mod scenes;
 use scenes::{
-    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders, worst_relative,
+    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders,
+    with_every_extension, worst_relative,
 };
 
 /// Pixels whose centre ray hits a sphere well inside its silhouette, found in f64 here
@@ -138,7 +139,7 @@ fn render_small(scene: &Scene, env: &Environment) -> Image {
 
 #[test]
 fn a_missing_map_renders_exactly_as_its_neutral_map() {
-    let scene = builtin_scene("textured").unwrap();
+    let scene = with_every_extension(builtin_scene("textured").unwrap());
     let env = small_env(&scene.env);
     for (slot, name) in MAP_NAMES.iter().enumerate() {
         let missing = render_small(&with_constant_map(&scene, slot, None), &env);
@@ -164,7 +165,7 @@ fn a_missing_map_renders_exactly_as_its_neutral_map() {
 
 #[test]
 fn cpu_f32_renders_stay_close_to_the_f64_reference() {
-    for name in ["grid", "textured", "furnace"] {
+    for name in refshade::render::SCENES {
         let scene = builtin_scene(name).unwrap();
         let env = small_env(&scene.env);
         let a = render_cpu::<f32>(&scene, &env, 64, 64).unwrap();
@@ -212,4 +213,13 @@ fn bad_cameras_and_environments_are_errors_not_panics() {
     ));
     assert!(render_cpu::<f32>(&crowded, &env, 8, 8).is_err());
     assert!(render_cpu::<f32>(&scene, &env, 8, 8).is_ok());
+    // The sheen table may be left out only where no sphere has sheen.
+    let mut no_sheen = env.clone();
+    no_sheen.sheen_lut_size = 0;
+    no_sheen.sheen_lut.clear();
+    assert!(render_cpu::<f32>(&scene, &no_sheen, 8, 8).is_ok());
+    let sheen = builtin_scene("extensions").unwrap();
+    assert!(render_cpu::<f32>(&sheen, &no_sheen, 8, 8).is_err());
+    assert_eq!(refshade::render::settings_for(&scene).sheen_lut_size, 0);
+    assert!(refshade::render::settings_for(&sheen).sheen_lut_size > 0);
 }

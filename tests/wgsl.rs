@@ -140,13 +140,18 @@ fn catalogue_and_wgsl_name_the_same_functions_with_the_same_signatures() {
 fn catalogue_and_rust_modules_name_the_same_functions() {
     let root = env!("CARGO_MANIFEST_DIR");
     for m in Module::ALL {
-        let rust = std::fs::read_to_string(format!("{root}/src/{}.rs", m.name())).unwrap();
+        // src/<module>.rs, or src/<module>/mod.rs where the module has parts.
+        let rust = std::fs::read_to_string(format!("{root}/src/{}.rs", m.name()))
+            .or_else(|_| std::fs::read_to_string(format!("{root}/src/{}/mod.rs", m.name())))
+            .unwrap();
         let public: Vec<&str> = rust
             .lines()
             // Catalogued functions stand indented inside their module's `catalogue!` block.
             .filter_map(|l| l.trim_start().strip_prefix("pub fn "))
             .map(|l| l.split(['<', '(']).next().unwrap())
             .filter(|name| !wgsl::COMPOSITE.contains(name) && !wgsl::HOST_ONLY.contains(name))
+            // Constructors of the modules' structures (`IndirectLight::new`).
+            .filter(|name| *name != "new")
             .collect();
         let listed: Vec<&str> = CATALOGUE
             .iter()
@@ -264,7 +269,7 @@ fn constant_values(module: &naga::Module, c: &naga::Constant, rust: f64) -> (f64
 
 #[test]
 fn wgsl_constants_are_the_rust_constants() {
-    use refshade::{brdf, ibl, light, render, tonemap};
+    use refshade::{brdf, clearcoat, fresnel, ibl, iridescence, light, render, tonemap};
     // Each REFSHADE_* constant of the WGSL and the Rust value it mirrors, rounded to f32 as
     // the WGSL literal is.
     let mirrored: &[(&str, f64)] = &[
@@ -285,6 +290,13 @@ fn wgsl_constants_are_the_rust_constants() {
         ),
         ("REFSHADE_MAX_LIGHTS", light::MAX_LIGHTS as f64),
         ("REFSHADE_MAX_TRANSPARENT", render::MAX_TRANSPARENT as f64),
+        ("REFSHADE_IOR_MAX", fresnel::IOR_MAX),
+        ("REFSHADE_ETA_MIN", fresnel::ETA_MIN),
+        ("REFSHADE_EXTINCTION_MAX", fresnel::EXTINCTION_MAX),
+        ("REFSHADE_CLEARCOAT_F0", clearcoat::CLEARCOAT_F0),
+        ("REFSHADE_THICKNESS_MAX", iridescence::THICKNESS_MAX),
+        ("REFSHADE_OPD_MAX", iridescence::OPD_MAX),
+        ("REFSHADE_BASE_F0_MAX", iridescence::BASE_F0_MAX),
     ];
     let module = validate("render kernel", &wgsl::render_kernel());
     let mut seen = Vec::new();

@@ -8,7 +8,7 @@ use std::time::Instant;
 use crate::device::{self, Gpu};
 use clap::Args;
 use refshade::choice::Choice;
-use refshade::render::{self, EnvironmentSettings, Image, SCENES};
+use refshade::render::{self, Image, SCENES};
 use refshade::shade::Scattering;
 use serde_json::json;
 
@@ -24,7 +24,9 @@ const DIFF_GAIN: f64 = 32.0;
 #[derive(Args)]
 pub struct RenderArgs {
     /// The scene: grid (metallic rows, roughness columns, a transparent sphere, coloured
-    /// lights), textured (every map) or furnace (white spheres, uniform light, no tone mapping).
+    /// lights), textured (every map), furnace (white spheres, uniform light, no tone mapping)
+    /// or extensions (a row per glTF material extension: clear coat, sheen, anisotropy,
+    /// iridescence, transmission and volume, IOR and specular).
     #[arg(long, default_value = "grid")]
     scene: String,
     /// The environment: builtin, uniform:R,G,B, or an equirectangular .hdr / .exr file
@@ -143,7 +145,7 @@ pub fn run(args: &RenderArgs) -> Result<ExitCode, CliError> {
         None
     };
     let start = Instant::now();
-    let env = render::prepare_environment(&scene.env, &EnvironmentSettings::default())?;
+    let env = render::prepare_environment(&scene.env, &render::settings_for(&scene))?;
     let prepare_ms = start.elapsed().as_secs_f64() * 1e3;
     let (width, height) = (args.size, args.size);
 

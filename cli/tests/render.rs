@@ -14,14 +14,15 @@ use support::adapter;
 #[path = "../../tests/scenes/mod.rs"]
 mod scenes;
 use scenes::{
-    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders, worst_relative,
+    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders,
+    with_every_extension, worst_relative,
 };
 
 #[test]
 fn every_scene_agrees_on_cpu_and_gpu_at_256() {
     let dir = std::env::temp_dir().join(format!("refshade-render-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for scene in ["grid", "textured", "furnace"] {
+    for scene in refshade::render::SCENES {
         let (out, diff) = (
             dir.join(format!("{scene}.png")),
             dir.join(format!("{scene}-diff.png")),
@@ -119,6 +120,50 @@ fn a_broken_shade_wgsl_fails_the_comparison() {
 }
 
 #[test]
+fn a_broken_extension_layer_fails_the_comparison() {
+    let Some(gpu) = adapter() else { return };
+    let scene = builtin_scene("extensions").unwrap();
+    let env = small_env(&scene.env);
+    let cpu = render_cpu::<f32>(&scene, &env, 96, 96).unwrap();
+    let (good, _) = gpu.render(&scene, &env, 96, 96).unwrap();
+    let fine = compare(&cpu, &good);
+    assert!(fine.psnr_db >= 45.0 && fine.max_abs_8bit <= 3, "{fine:?}");
+    let source = refshade::wgsl::render_kernel();
+    for (what, from, to) in [
+        // KHR_materials_specular's strength left out of the dielectric's f0. (The f90 term's
+        // sign moves 6 channels by 1 step at 96², within these bounds; `check` holds it in
+        // the catalogue's brdf_metallic_roughness_specular.)
+        (
+            "the specular strength",
+            "saturate(surface.f0_dielectric) * saturate(surface.specular)",
+            "saturate(surface.f0_dielectric)",
+        ),
+        // The sheen not scaling what lies beneath it.
+        (
+            "the sheen's scaling",
+            "return lobe + below * sheen_albedo_scaling(surface.sheen_color, albedo_v, albedo_l);",
+            "return lobe + below;",
+        ),
+        // The coat taking nothing from beneath in indirect light.
+        (
+            "the coat's share",
+            "light = refshade_under_coat(surface, light, coat, albedo);",
+            "light = refshade_under_coat(surface, light, coat, 0.0);",
+        ),
+    ] {
+        let broken = source.replace(from, to);
+        assert_ne!(broken, source, "{what}: the shader no longer has the text");
+        let (bad, _) = gpu.render_with(&broken, &scene, &env, 96, 96).unwrap();
+        let caught = compare(&cpu, &bad);
+        println!("{what}: intact {fine:?}, broken {caught:?}");
+        assert!(
+            caught.psnr_db < 45.0 || caught.max_abs_8bit > 3,
+            "{what}: {caught:?}"
+        );
+    }
+}
+
+#[test]
 fn a_hundred_lights_on_the_gpu_sum_like_their_single_renders() {
     let Some(gpu) = adapter() else { return };
     let lights = hundred_lights(0x9e37_79b9);
@@ -141,7 +186,7 @@ fn a_hundred_lights_on_the_gpu_sum_like_their_single_renders() {
 #[test]
 fn missing_maps_render_as_their_neutral_maps_on_the_gpu() {
     let Some(gpu) = adapter() else { return };
-    let scene = builtin_scene("textured").unwrap();
+    let scene = with_every_extension(builtin_scene("textured").unwrap());
     let env = small_env(&scene.env);
     for (slot, name) in MAP_NAMES.iter().enumerate() {
         let mut missing = scene.clone();
@@ -156,5 +201,43 @@ fn missing_maps_render_as_their_neutral_maps_on_the_gpu() {
         let (a, _) = gpu.render(&missing, &env, 48, 48).unwrap();
         let (b, _) = gpu.render(&neutral, &env, 48, 48).unwrap();
         assert!(a == b, "{name}: missing and neutral maps differ on the GPU");
+    }
+}
+
+/// (scene, hash of its 40 x 40 render on lavapipe) at commit 0c67200, the last before
+/// the material extensions (tests/absent_extensions.rs holds the CPU renders likewise).
+const LAVAPIPE_BEFORE_EXTENSIONS: [(&str, u64); 3] = [
+    ("grid", 0x11d1_8f22_80dc_0cc9),
+    ("textured", 0x3fbe_17df_8234_f18a),
+    ("furnace", 0xbd87_b730_23b7_a3c5),
+];
+
+/// The driver the hashes were taken on: another compiler may round differently.
+const LAVAPIPE: &str = "llvmpipe Mesa 22.3.6 (LLVM 15.0.6)";
+
+#[test]
+fn the_older_scenes_render_on_lavapipe_as_before_the_extensions() {
+    let Some(gpu) = adapter() else { return };
+    if gpu.adapter().driver != LAVAPIPE {
+        eprintln!(
+            "skipping: the hashes are of {LAVAPIPE}, not {}",
+            gpu.adapter().driver
+        );
+        return;
+    }
+    for (name, want) in LAVAPIPE_BEFORE_EXTENSIONS {
+        let scene = builtin_scene(name).unwrap();
+        let env = refshade::render::prepare_environment(&scene.env, &Default::default()).unwrap();
+        let (image, _) = gpu.render(&scene, &env, 40, 40).unwrap();
+        // FNV-1a over every pixel's bits.
+        let mut h = 0xcbf2_9ce4_8422_2325u64;
+        for p in &image.pixels {
+            for c in p {
+                for b in c.to_bits().to_le_bytes() {
+                    h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+        }
+        assert_eq!(h, want, "{name}: the lavapipe render changed");
     }
 }

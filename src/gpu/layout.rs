@@ -98,18 +98,37 @@ gpu_struct! {
         pub metallic: f32,
         pub roughness: f32,
         pub emissive_strength: f32,
-        pub _tail: [u32; 2],
+        pub ior: f32,
+        pub specular: f32,
+        pub specular_color: [f32; 3],
+        pub clearcoat: f32,
+        pub sheen_color: [f32; 3],
+        pub sheen_roughness: f32,
+        pub attenuation_color: [f32; 3],
+        pub attenuation_distance: f32,
+        pub clearcoat_roughness: f32,
+        pub anisotropy_strength: f32,
+        pub anisotropy_rotation: f32,
+        pub iridescence: f32,
+        pub iridescence_ior: f32,
+        pub iridescence_thickness_min: f32,
+        pub iridescence_thickness_max: f32,
+        pub transmission: f32,
+        pub thickness: f32,
+        pub _tail: [u32; 3],
     }
 }
 
 gpu_struct! {
-    /// `Object` of render.wgsl: a sphere, its factors, its eight map slots (-1: none).
+    /// `Object` of render.wgsl: a sphere, its factors, its map slots (-1: none).
     pub struct GpuObject {
         pub center: [f32; 3],
         pub radius: f32,
         pub factors: GpuMaterialFactors,
         pub maps0: [i32; 4],
         pub maps1: [i32; 4],
+        pub maps2: [i32; 4],
+        pub maps3: [i32; 4],
         pub uv_scale: [f32; 2],
         pub transparent: u32,
         pub _pad: u32,

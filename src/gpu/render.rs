@@ -79,10 +79,29 @@ fn objects(scene: &Scene) -> Vec<GpuObject> {
                     metallic: f.metallic,
                     roughness: f.roughness,
                     emissive_strength: f.emissive_strength,
-                    _tail: [0; 2],
+                    ior: f.ior,
+                    specular: f.specular,
+                    specular_color: f.specular_color.to_array(),
+                    clearcoat: f.clearcoat,
+                    sheen_color: f.sheen_color.to_array(),
+                    sheen_roughness: f.sheen_roughness,
+                    attenuation_color: f.attenuation_color.to_array(),
+                    attenuation_distance: f.attenuation_distance,
+                    clearcoat_roughness: f.clearcoat_roughness,
+                    anisotropy_strength: f.anisotropy_strength,
+                    anisotropy_rotation: f.anisotropy_rotation,
+                    iridescence: f.iridescence,
+                    iridescence_ior: f.iridescence_ior,
+                    iridescence_thickness_min: f.iridescence_thickness_min,
+                    iridescence_thickness_max: f.iridescence_thickness_max,
+                    transmission: f.transmission,
+                    thickness: f.thickness,
+                    _tail: [0; 3],
                 },
                 maps0: [slot[0], slot[1], slot[2], slot[3]],
                 maps1: [slot[4], slot[5], slot[6], slot[7]],
+                maps2: [slot[8], slot[9], slot[10], slot[11]],
+                maps3: [slot[12], slot[13], -1, -1],
                 uv_scale: s.uv_scale,
                 transparent: u32::from(s.transparent),
                 _pad: 0,
@@ -96,7 +115,7 @@ const CLAMP_X: u32 = 1;
 const CLAMP_Y: u32 = 2;
 
 /// Every grid the kernel reads, in render.wgsl's order (the textures, the environment's
-/// levels, the LUT): their texels concatenated, and (offset, width, height, edges) of each.
+/// levels, the LUT, the sheen table): their texels concatenated, and (offset, width, height, edges) of each.
 fn grids(scene: &Scene, env: &Environment) -> (Vec<[f32; 4]>, Vec<[u32; 4]>) {
     let (mut texels, mut info) = (Vec::new(), Vec::new());
     let mut add =
@@ -117,6 +136,17 @@ fn grids(scene: &Scene, env: &Environment) -> (Vec<[f32; 4]>, Vec<[u32; 4]>) {
         n,
         CLAMP_X | CLAMP_Y,
         &mut env.lut.iter().map(|t| [t[0], t[1], 0.0, 0.0]),
+    );
+    // The sheen table, or one texel of 0 where it was left out (then no sphere reads it).
+    let (n, sheen) = match env.sheen_lut_size {
+        0 => (1, vec![0.0]),
+        n => (n, env.sheen_lut.clone()),
+    };
+    add(
+        n,
+        n,
+        CLAMP_X | CLAMP_Y,
+        &mut sheen.iter().map(|&e| [e, 0.0, 0.0, 0.0]),
     );
     (texels, info)
 }

@@ -1,10 +1,10 @@
-//! The environment, prepared once: GGX-prefiltered equirectangular levels, SH9 irradiance
-//! and the DFG LUT.
+//! The environment, prepared once: GGX-prefiltered equirectangular levels, SH9 irradiance,
+//! the DFG LUT and the sheen albedo table.
 
 use super::*;
 use crate::env::{self, Equirect, Source};
 use crate::ibl::DfgModel;
-use crate::lut::DfgLut;
+use crate::lut::{DfgLut, SheenLut};
 
 /// How the environment is prepared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,6 +19,10 @@ pub struct EnvironmentSettings {
     pub lut_model: DfgModel,
     /// LUT side (baked by quadrature).
     pub lut_size: usize,
+    /// Side of the sheen albedo table (KHR_materials_sheen's E, baked by quadrature); 0
+    /// leaves it out, for scenes without sheen (16² takes 150 ms on a 2-core machine, more
+    /// than half again the rest of the preparation).
+    pub sheen_lut_size: usize,
 }
 
 impl Default for EnvironmentSettings {
@@ -29,6 +33,7 @@ impl Default for EnvironmentSettings {
             prefilter: env::PrefilterMethod::Convolution,
             lut_model: DfgModel::SchlickGgx,
             lut_size: 32,
+            sheen_lut_size: 16,
         }
     }
 }
@@ -45,7 +50,7 @@ pub struct Level {
 }
 
 /// An environment ready to shade with: GGX-prefiltered equirectangular levels (level 0 the
-/// environment itself, also the sky), SH9 irradiance, and the DFG LUT.
+/// environment itself, also the sky), SH9 irradiance, the DFG LUT and the sheen table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Environment {
     /// The levels, roughness `level / (levels − 1)`.
@@ -58,6 +63,26 @@ pub struct Environment {
     pub lut_size: usize,
     /// LUT texels (scale, bias), row 0 roughness ≈ 0.
     pub lut: Vec<[f32; 2]>,
+    /// Sheen table side; 0 where it was left out.
+    pub sheen_lut_size: usize,
+    /// Sheen table texels E(n·v, r_s), in the LUT's layout.
+    pub sheen_lut: Vec<f32>,
+}
+
+/// Settings for `scene`: the defaults, without the sheen table where no sphere has sheen.
+pub fn settings_for(scene: &Scene) -> EnvironmentSettings {
+    let sheen = scene
+        .spheres
+        .iter()
+        .any(|s| s.factors.sheen_color.max_element() > 0.0);
+    EnvironmentSettings {
+        sheen_lut_size: if sheen {
+            EnvironmentSettings::default().sheen_lut_size
+        } else {
+            0
+        },
+        ..EnvironmentSettings::default()
+    }
 }
 
 /// Prefilters `source` into an [`Environment`].
@@ -84,11 +109,19 @@ pub fn prepare_environment(
     let sh = env::project_sh9(&cubes[0]);
     let lut =
         DfgLut::bake(settings.lut_model, settings.lut_size, &|_| {}).map_err(RenderError::Lut)?;
+    let sheen_lut = if settings.sheen_lut_size == 0 {
+        Vec::new()
+    } else {
+        let sheen = SheenLut::bake(settings.sheen_lut_size, &|_| {}).map_err(RenderError::Lut)?;
+        sheen.texels.iter().map(|&e| e as f32).collect()
+    };
     Ok(Environment {
         levels,
         texels,
         sh9: sh.map(|c| c.map(|x| x as f32)),
         lut_size: lut.size,
         lut: lut.texels.iter().map(|t| t.map(|x| x as f32)).collect(),
+        sheen_lut_size: settings.sheen_lut_size,
+        sheen_lut,
     })
 }

@@ -27,16 +27,16 @@ mod scenes;
 mod trace;
 
 pub use compare::{compare, difference_image, Comparison, Image, PSNR_IDENTICAL};
-pub use environment::{prepare_environment, Environment, EnvironmentSettings, Level};
+pub use environment::{prepare_environment, settings_for, Environment, EnvironmentSettings, Level};
 pub use scene::{
-    scene_draw_order, validate, Camera, Maps, Scene, Sphere, Texture, View, MAP_NAMES,
+    scene_draw_order, validate, Camera, Maps, Scene, Sphere, Texture, View, MAP_NAMES, MAP_SLOTS,
     NEUTRAL_TEXELS,
 };
 pub use scenes::{builtin_scene, GRID_METALLIC, GRID_ROUGHNESS};
 pub use trace::render_cpu;
 
 /// The built-in scenes, by `--scene` name.
-pub const SCENES: &[&str] = &["grid", "textured", "furnace"];
+pub const SCENES: &[&str] = &["grid", "textured", "furnace", "extensions"];
 
 pub use crate::limits::RENDER_MAX_SIZE as MAX_SIZE;
 
@@ -63,7 +63,8 @@ pub enum RenderError {
     /// The camera has a non-finite position, eye = target, up along the view, or a field of
     /// view outside (0°, 180°).
     Camera,
-    /// A prepared environment whose levels or LUT do not fit its texels.
+    /// A prepared environment whose levels or tables do not fit its texels, or without the
+    /// sheen table that a sphere with sheen reads.
     Environment,
     /// More transparent spheres than [`MAX_TRANSPARENT`].
     TooManyTransparent(usize),
@@ -99,7 +100,7 @@ impl fmt::Display for RenderError {
                  view, and a field of view in (0, 180) degrees",
             ),
             RenderError::Environment => {
-                f.write_str("the environment's levels or LUT do not fit its texels")
+                f.write_str("the environment's levels or tables do not fit its texels, or it lacks the sheen table a sphere needs")
             }
             RenderError::TooManyTransparent(n) => {
                 write!(f, "at most {MAX_TRANSPARENT} transparent spheres, got {n}")

@@ -41,8 +41,9 @@ impl Texture {
     }
 }
 
-/// The map slots of a material, in the order of [`Maps::slots`] and of the WGSL twin.
-pub const MAP_NAMES: [&str; 8] = [
+/// The map slots of a material, in the order of [`Maps::slots`] and of the WGSL twin: the
+/// core model's eight, then the extensions'.
+pub const MAP_NAMES: [&str; MAP_SLOTS] = [
     "base_color",
     "metallic_roughness",
     "normal",
@@ -51,26 +52,32 @@ pub const MAP_NAMES: [&str; 8] = [
     "opacity",
     "metallic",
     "roughness",
+    "clearcoat",
+    "sheen",
+    "specular",
+    "transmission",
+    "iridescence",
+    "anisotropy",
 ];
 
+/// How many map slots a material has.
+pub const MAP_SLOTS: usize = 14;
+
 /// The texel a missing map reads as, per slot of [`MAP_NAMES`]: white (glTF's multiplicative
-/// identity) except the normal map's flat (0.5, 0.5, 1).
-pub const NEUTRAL_TEXELS: [[f32; 4]; 8] = [
-    [1.0, 1.0, 1.0, 1.0],
-    [1.0, 1.0, 1.0, 1.0],
-    [0.5, 0.5, 1.0, 1.0],
-    [1.0, 1.0, 1.0, 1.0],
-    [1.0, 1.0, 1.0, 1.0],
-    [1.0, 1.0, 1.0, 1.0],
-    [1.0, 1.0, 1.0, 1.0],
-    [1.0, 1.0, 1.0, 1.0],
-];
+/// identity) except the normal map's flat (0.5, 0.5, 1) and the anisotropy map's
+/// (1, 0.5, 1), the tangent's direction at full strength.
+pub const NEUTRAL_TEXELS: [[f32; 4]; MAP_SLOTS] = {
+    let mut t = [[1.0; 4]; MAP_SLOTS];
+    t[2] = [0.5, 0.5, 1.0, 1.0];
+    t[13] = [1.0, 0.5, 1.0, 1.0];
+    t
+};
 
 /// Which texture (an index into [`Scene::textures`]) each map slot reads; `None` is missing.
 /// Metallic-roughness is glTF's packed map (G roughness, B metallic); the separate metallic
 /// and roughness maps, occlusion and opacity read R. A material may use the packed map, the
 /// separate ones, or both: like every map, each multiplies (metallic = factor × packed B ×
-/// separate R).
+/// separate R). The extensions' maps pack what glTF lets one image carry for two textures.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Maps {
     /// Base colour (RGB display-encoded, A coverage).
@@ -89,11 +96,28 @@ pub struct Maps {
     pub metallic: Option<usize>,
     /// Separate roughness map (R).
     pub roughness: Option<usize>,
+    /// Clear coat strength (R, `clearcoatTexture`) and roughness (G,
+    /// `clearcoatRoughnessTexture`).
+    pub clearcoat: Option<usize>,
+    /// Sheen colour (RGB display-encoded, `sheenColorTexture`) and roughness (A,
+    /// `sheenRoughnessTexture`).
+    pub sheen: Option<usize>,
+    /// Specular colour (RGB display-encoded, `specularColorTexture`) and strength (A,
+    /// `specularTexture`).
+    pub specular: Option<usize>,
+    /// Transmission (R, `transmissionTexture`) and the volume's thickness (G,
+    /// `thicknessTexture`).
+    pub transmission: Option<usize>,
+    /// Iridescence strength (R, `iridescenceTexture`) and film thickness (G,
+    /// `iridescenceThicknessTexture`).
+    pub iridescence: Option<usize>,
+    /// Anisotropy direction (RG) and strength (B), `anisotropyTexture`.
+    pub anisotropy: Option<usize>,
 }
 
 impl Maps {
     /// The slots in the order of [`MAP_NAMES`].
-    pub fn slots(&self) -> [Option<usize>; 8] {
+    pub fn slots(&self) -> [Option<usize>; MAP_SLOTS] {
         [
             self.base_color,
             self.metallic_roughness,
@@ -103,6 +127,12 @@ impl Maps {
             self.opacity,
             self.metallic,
             self.roughness,
+            self.clearcoat,
+            self.sheen,
+            self.specular,
+            self.transmission,
+            self.iridescence,
+            self.anisotropy,
         ]
     }
 
@@ -116,7 +146,13 @@ impl Maps {
             4 => &mut self.occlusion,
             5 => &mut self.opacity,
             6 => &mut self.metallic,
-            _ => &mut self.roughness,
+            7 => &mut self.roughness,
+            8 => &mut self.clearcoat,
+            9 => &mut self.sheen,
+            10 => &mut self.specular,
+            11 => &mut self.transmission,
+            12 => &mut self.iridescence,
+            _ => &mut self.anisotropy,
         }
     }
 }
@@ -256,7 +292,16 @@ pub fn validate(
         && env.levels.iter().all(|l| {
             l.width > 0 && l.height > 0 && l.offset + l.width * l.height <= env.texels.len()
         });
-    if !levels_fit || env.lut_size == 0 || env.lut.len() != env.lut_size * env.lut_size {
+    // The sheen table may be left out where no sphere has sheen.
+    let sheen_needed = scene
+        .spheres
+        .iter()
+        .any(|s| s.factors.sheen_color.max_element() > 0.0);
+    let tables_fit = env.lut_size > 0
+        && env.lut.len() == env.lut_size * env.lut_size
+        && env.sheen_lut.len() == env.sheen_lut_size * env.sheen_lut_size
+        && (env.sheen_lut_size > 0 || !sheen_needed);
+    if !levels_fit || !tables_fit {
         return Err(RenderError::Environment);
     }
     let transparent = scene.spheres.iter().filter(|s| s.transparent).count();

@@ -219,6 +219,7 @@ fn textured_scene() -> Scene {
         opacity: Some(5),
         metallic: Some(7),
         roughness: Some(6),
+        ..Maps::default()
     };
     ball.uv_scale = [2.0, 1.0];
     ball.transparent = true;
@@ -273,12 +274,202 @@ fn furnace_scene() -> Scene {
     }
 }
 
+/// `base` changed by `change`.
+fn edit(
+    mut base: MaterialFactors<f32>,
+    change: impl FnOnce(&mut MaterialFactors<f32>),
+) -> MaterialFactors<f32> {
+    change(&mut base);
+    base
+}
+
+/// The maps of `extensions`' last column, one per extension, in the order of its rows.
+fn extension_maps() -> Vec<Texture> {
+    const W: usize = 128;
+    const H: usize = 64;
+    let band = |x: f64, n: f64| fract(x * n) < 0.5;
+    // Clear coat: strength in bands down the sphere, roughness rising across it.
+    let coat = Texture::from_fn(W, H, |u, v| {
+        let c = if band(v, 6.0) { 1.0 } else { 0.25 };
+        [c, (0.05 + 0.6 * u) as f32, 0.0, 1.0]
+    });
+    // Sheen: a two-colour checker (display-encoded) and roughness rising across.
+    let sheen = Texture::from_fn(W, H, |u, v| {
+        let checker = band(u, 8.0) ^ band(v, 4.0);
+        let c = if checker {
+            [1.0, 0.85, 0.4]
+        } else {
+            [0.5, 0.8, 1.0]
+        };
+        [c[0], c[1], c[2], (0.3 + 0.7 * u) as f32]
+    });
+    // Specular: colour by hue across, strength falling down the sphere.
+    let specular = Texture::from_fn(W, H, |u, v| {
+        let hue = |k: f64| (0.5 + 0.5 * (2.0 * PI * (u + k / 3.0)).cos()) as f32;
+        [hue(0.0), hue(1.0), hue(2.0), (1.0 - 0.8 * v) as f32]
+    });
+    // Transmission in bands across, the volume's thickness falling down the sphere.
+    let transmission = Texture::from_fn(W, H, |u, v| {
+        let t = if band(u, 6.0) { 1.0 } else { 0.2 };
+        [t, (1.0 - v) as f32, 0.0, 1.0]
+    });
+    // Iridescence everywhere, the film thinning down the sphere.
+    let iridescence = Texture::from_fn(W, H, |_, v| [1.0, (1.0 - v) as f32, 0.0, 1.0]);
+    // Anisotropy: the direction turning with latitude (a swirl), full strength.
+    let anisotropy = Texture::from_fn(W, H, |_, v| {
+        let a = 4.0 * PI * v;
+        [
+            (0.5 + 0.5 * a.cos()) as f32,
+            (0.5 + 0.5 * a.sin()) as f32,
+            1.0,
+            1.0,
+        ]
+    });
+    vec![coat, sheen, anisotropy, iridescence, transmission, specular]
+}
+
+/// `extensions`: a row per glTF material extension, each starting from the material without
+/// it (first column), then three settings of the extension, then its map (last column):
+/// clear coat (roughness 0, 0.2, 0.5) over a rough red dielectric; sheen (roughness 0.3,
+/// 0.6, 1) over dark blue cloth; anisotropy (strength 0.3, 0.6, 0.95) on a brushed metal;
+/// iridescence (films of 250, 450, 650 nm) on a dark dielectric; transmission (thin walls of
+/// roughness 0.05 and 0.3, and a volume of thickness 0.8 that attenuates to orange); and
+/// KHR_materials_ior and specular (ior 1.2, ior 2.4, specular 0.3) on a green dielectric.
+/// Lit by the sky, two lights in front and one behind, which the transmitting row lets
+/// through.
+fn extensions_scene() -> Scene {
+    let mut spheres = Vec::new();
+    let mut place = |row: usize, col: usize, f: MaterialFactors<f32>, map: Option<usize>| {
+        let center = [col as f32 - 2.0, 2.5 - row as f32, 0.0];
+        let mut s = sphere(center, 0.42, f);
+        if let Some(t) = map {
+            *s.maps.slot_mut(8 + [0, 1, 5, 4, 3, 2][t]) = Some(t);
+        }
+        spheres.push(s);
+    };
+    let coat = factors([0.7, 0.12, 0.1], 0.0, 0.7);
+    let cloth = factors([0.08, 0.1, 0.35], 0.0, 0.9);
+    let brushed = factors([0.95, 0.93, 0.88], 1.0, 0.35);
+    let film = factors([0.05, 0.05, 0.08], 0.0, 0.25);
+    let glass = factors([0.92, 0.96, 1.0], 0.0, 0.05);
+    let green = factors([0.2, 0.5, 0.2], 0.0, 0.3);
+    let with_coat = |r: f32| {
+        edit(coat, |f| {
+            f.clearcoat = 1.0;
+            f.clearcoat_roughness = r;
+        })
+    };
+    let with_sheen = |c: [f32; 3], r: f32| {
+        edit(cloth, |f| {
+            f.sheen_color = glam::Vec3::from_array(c);
+            f.sheen_roughness = r;
+        })
+    };
+    let pink = [1.0, 0.55, 0.7];
+    let with_anisotropy = |a: f32| edit(brushed, |f| f.anisotropy_strength = a);
+    let with_film = |thin: f32, thick: f32| {
+        edit(film, |f| {
+            f.iridescence = 1.0;
+            f.iridescence_thickness_min = thin;
+            f.iridescence_thickness_max = thick;
+        })
+    };
+    let with_transmission = |r: f32, thickness: f32, color: [f32; 3]| {
+        edit(glass, |f| {
+            f.transmission = 1.0;
+            f.roughness = r;
+            f.thickness = thickness;
+            f.attenuation_distance = 0.5;
+            f.attenuation_color = glam::Vec3::from_array(color);
+        })
+    };
+    let orange = [0.95, 0.55, 0.2];
+    let rows = [
+        (
+            coat,
+            [
+                with_coat(0.0),
+                with_coat(0.2),
+                with_coat(0.5),
+                with_coat(1.0),
+            ],
+        ),
+        (
+            cloth,
+            [
+                with_sheen(pink, 0.3),
+                with_sheen(pink, 0.6),
+                with_sheen(pink, 1.0),
+                with_sheen([1.0; 3], 1.0),
+            ],
+        ),
+        (
+            brushed,
+            [
+                with_anisotropy(0.3),
+                with_anisotropy(0.6),
+                with_anisotropy(0.95),
+                with_anisotropy(0.8),
+            ],
+        ),
+        (
+            film,
+            [
+                with_film(100.0, 250.0),
+                with_film(100.0, 450.0),
+                with_film(100.0, 650.0),
+                with_film(200.0, 800.0),
+            ],
+        ),
+        (
+            glass,
+            [
+                with_transmission(0.05, 0.0, [1.0; 3]),
+                with_transmission(0.3, 0.0, [1.0; 3]),
+                with_transmission(0.1, 0.8, orange),
+                with_transmission(0.1, 0.8, [1.0; 3]),
+            ],
+        ),
+        (
+            green,
+            [
+                edit(green, |f| f.ior = 1.2),
+                edit(green, |f| f.ior = 2.4),
+                edit(green, |f| f.specular = 0.3),
+                green,
+            ],
+        ),
+    ];
+    for (row, (plain, settings)) in rows.into_iter().enumerate() {
+        place(row, 0, plain, None);
+        for (k, f) in settings.into_iter().enumerate() {
+            place(row, k + 1, f, (k == 3).then_some(row));
+        }
+    }
+    let behind = point_light([0.5, 0.0, -4.0], [1.0, 0.95, 0.85], 30.0);
+    Scene {
+        name: "extensions".into(),
+        camera: front_camera(10.0, 40.0),
+        spheres,
+        lights: vec![
+            point_light([-4.0, 3.0, 4.0], [1.0, 0.9, 0.8], 22.0),
+            point_light([4.0, -1.5, 3.5], [0.6, 0.75, 1.0], 14.0),
+            behind,
+        ],
+        textures: extension_maps(),
+        env: Source::Builtin,
+        options: ShadeOptions::default(),
+        green: GreenConvention::OpenGl,
+    }
+}
+
 /// A built-in scene by name ([`SCENES`]).
 pub fn builtin_scene(name: &str) -> Option<Scene> {
     match name {
         "grid" => Some(grid_scene()),
         "textured" => Some(textured_scene()),
         "furnace" => Some(furnace_scene()),
+        "extensions" => Some(extensions_scene()),
         _ => None,
     }
 }

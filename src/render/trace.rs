@@ -12,7 +12,10 @@ use crate::material::{
 };
 use crate::normal::perturb_normal;
 use crate::real::{Real, Vector2, Vector3};
-use crate::shade::{display_color, shade_fragment, shade_lights, IndirectLight};
+use crate::shade::{
+    anisotropic_bent_normal, display_color, shade_fragment, shade_lights, IndirectLight,
+};
+use crate::transmission::refraction_direction;
 
 #[inline]
 fn v3<T: Real>(a: [f32; 3]) -> T::Vec3 {
@@ -274,7 +277,49 @@ fn factors_to<T: Real>(f: &MaterialFactors<f32>) -> MaterialFactors<T> {
         metallic: s(f.metallic),
         roughness: s(f.roughness),
         emissive_strength: s(f.emissive_strength),
+        ior: s(f.ior),
+        specular: s(f.specular),
+        specular_color: v(f.specular_color),
+        clearcoat: s(f.clearcoat),
+        clearcoat_roughness: s(f.clearcoat_roughness),
+        sheen_color: v(f.sheen_color),
+        sheen_roughness: s(f.sheen_roughness),
+        anisotropy_strength: s(f.anisotropy_strength),
+        anisotropy_rotation: s(f.anisotropy_rotation),
+        iridescence: s(f.iridescence),
+        iridescence_ior: s(f.iridescence_ior),
+        iridescence_thickness_min: s(f.iridescence_thickness_min),
+        iridescence_thickness_max: s(f.iridescence_thickness_max),
+        transmission: s(f.transmission),
+        thickness: s(f.thickness),
+        attenuation_distance: s(f.attenuation_distance),
+        attenuation_color: v(f.attenuation_color),
     }
+}
+
+/// The sheen table's E at (n·v, r_s), bilinear with clamp to edge.
+#[inline]
+fn sample_sheen<T: Real>(env: &Environment, n_dot_v: T, sheen_roughness: T) -> T {
+    let n = env.sheen_lut_size;
+    let uv = dfg_lut_uv(n_dot_v, crate::real::Roughness(sheen_roughness));
+    bilinear(|i| [env.sheen_lut[i]], n, n, uv, [Edge::Clamp; 2])[0]
+}
+
+/// The lod of the prefiltered levels for a perceptual roughness, clamped as the shading
+/// functions clamp it.
+#[inline]
+fn lod_of<T: Real>(env: &Environment, roughness: T) -> (T, T) {
+    let r = roughness.clamp_to(T::lit(crate::brdf::MIN_SHADE_ROUGHNESS), T::ONE);
+    (
+        r,
+        roughness_to_lod(crate::real::Roughness(r), env.levels.len() as u32),
+    )
+}
+
+/// reflect(−v, n) = 2 (n·v) n − v, unit.
+#[inline]
+fn reflect_view<T: Real>(n: T::Vec3, v: T::Vec3) -> T::Vec3 {
+    (n * (T::lit(2.0) * n.dot(v)) - v).normalize_or(n)
 }
 
 /// Shades the hit of the ray through pixel (x, y) with sphere `s` at distance t.
@@ -312,47 +357,101 @@ fn shade_hit<T: Real>(p: &Prepared<T>, s: &Sphere, x: T, y: T, d: T::Vec3, t: T)
         Some(i) => sample_texture::<T>(&p.scene.textures[i], uv),
         None => NEUTRAL_TEXELS[slot].map(|c| T::lit(f64::from(c))),
     };
+    let rgb = |t: [T; 4]| T::Vec3::new(t[0], t[1], t[2]);
     let base = texel(0);
     let mr = texel(1);
-    let mr = metallic_roughness_from_packed::<T>(T::Vec3::new(mr[0], mr[1], mr[2]));
+    let mr = metallic_roughness_from_packed::<T>(rgb(mr));
     let normal = texel(2);
-    let emissive = texel(3);
+    let (clearcoat, sheen, specular) = (texel(8), texel(9), texel(10));
+    let (transmission, iridescence) = (texel(11), texel(12));
     let texels = MaterialTexels {
-        base_color: T::Vec3::new(base[0], base[1], base[2]),
+        base_color: rgb(base),
         base_alpha: base[3],
         metallic: mr.x() * texel(6)[0],
         roughness: mr.y() * texel(7)[0],
-        emissive: T::Vec3::new(emissive[0], emissive[1], emissive[2]),
+        emissive: rgb(texel(3)),
         occlusion: texel(4)[0],
         opacity: texel(5)[0],
+        specular: specular[3],
+        specular_color: rgb(specular),
+        clearcoat: clearcoat[0],
+        clearcoat_roughness: clearcoat[1],
+        sheen_color: rgb(sheen),
+        sheen_roughness: sheen[3],
+        anisotropy: rgb(texel(13)),
+        iridescence: iridescence[0],
+        iridescence_thickness: iridescence[1],
+        transmission: transmission[0],
+        thickness: transmission[1],
     };
     let options = &p.scene.options;
-    let surface = resolve_material(&factors_to::<T>(&s.factors), &texels, options.transfer);
+    let mut surface = resolve_material(&factors_to::<T>(&s.factors), &texels, options.transfer);
+    // The coat keeps the geometric normal (glTF's coat without its own normal map), and the
+    // tangent runs along increasing u, the sphere's azimuth: ∂(x, z)/∂φ ∝ (−z, x).
+    surface.clearcoat_normal = n;
+    surface.tangent = T::Vec3::new(-n.z(), T::ZERO, n.x());
     let n = perturb_normal::<T>(
         n,
         dp_dx,
         dp_dy,
         duv(dp_dx),
         duv(dp_dy),
-        T::Vec3::new(normal[0], normal[1], normal[2]),
+        rgb(normal),
         p.scene.green,
     );
     let v = d * -T::ONE;
-    let r = surface
-        .roughness
-        .clamp_to(T::lit(crate::brdf::MIN_SHADE_ROUGHNESS), T::ONE);
-    let lod = roughness_to_lod(crate::real::Roughness(r), p.env.levels.len() as u32);
-    let reflected = n * (T::lit(2.0) * n.dot(v)) - v;
+    let (r, lod) = lod_of(p.env, surface.roughness);
+    let bent = anisotropic_bent_normal(&surface, n, v);
     let n_dot_v = n
         .dot(v)
         .clamp_to(T::lit(crate::brdf::MIN_SHADE_N_DOT_V), T::ONE);
     let c = &p.sh9;
-    let indirect = IndirectLight {
-        prefiltered: sample_environment::<T>(p.env, reflected.normalize_or(n), lod),
-        irradiance: sh9_irradiance::<T>(n, c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]),
-        dfg: sample_lut::<T>(p.env, dfg_lut_uv(n_dot_v, crate::real::Roughness(r))),
+    let mut indirect = IndirectLight::new(
+        sample_environment::<T>(p.env, reflect_view::<T>(bent, v), lod),
+        sh9_irradiance::<T>(n, c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]),
+        sample_lut::<T>(p.env, dfg_lut_uv(n_dot_v, crate::real::Roughness(r))),
+    );
+    if surface.clearcoat > T::ZERO {
+        let n_c = surface.clearcoat_normal;
+        let (r_c, lod_c) = lod_of(p.env, surface.clearcoat_roughness);
+        let n_c_dot_v = n_c
+            .dot(v)
+            .clamp_to(T::lit(crate::brdf::MIN_SHADE_N_DOT_V), T::ONE);
+        indirect.clearcoat_prefiltered =
+            sample_environment::<T>(p.env, reflect_view::<T>(n_c, v), lod_c);
+        indirect.clearcoat_dfg =
+            sample_lut::<T>(p.env, dfg_lut_uv(n_c_dot_v, crate::real::Roughness(r_c)));
+    }
+    let has_sheen = surface.sheen_color.dot(surface.sheen_color) > T::ZERO;
+    let sheen_v = if has_sheen {
+        let (_, lod_s) = lod_of(p.env, surface.sheen_roughness);
+        indirect.sheen_prefiltered = sample_environment::<T>(p.env, reflect_view::<T>(n, v), lod_s);
+        indirect.sheen_albedo = sample_sheen(p.env, n_dot_v, surface.sheen_roughness);
+        indirect.sheen_albedo
+    } else {
+        T::ZERO
     };
-    let direct = shade_lights(&surface, n, v, position, &p.lights, options.transfer);
+    if surface.transmission > T::ZERO {
+        // Through a volume the ray refracts on entry; a thin wall lets it go straight on.
+        let through = if surface.thickness > T::ZERO {
+            refraction_direction(v, n, T::ONE / surface.ior).normalize_or(d)
+        } else {
+            d
+        };
+        let narrowed = surface.roughness * (T::lit(2.0) * surface.ior - T::lit(2.0)).saturate();
+        let (_, lod_t) = lod_of(p.env, narrowed);
+        indirect.transmitted = sample_environment::<T>(p.env, through, lod_t);
+    }
+    let direct = shade_lights(
+        &surface,
+        n,
+        v,
+        position,
+        &p.lights,
+        options.transfer,
+        sheen_v,
+        |n_dot_l| sample_sheen(p.env, n_dot_l, surface.sheen_roughness),
+    );
     let f = shade_fragment(&surface, n, v, &indirect, direct, options);
     [f.color.x(), f.color.y(), f.color.z(), f.alpha]
 }

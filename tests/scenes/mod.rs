@@ -83,11 +83,35 @@ pub fn sum_of_single_renders(
 
 /// The neutral texel of map slot `slot` (render::MAP_NAMES order), written here rather than
 /// taken from the library: white for every map (glTF's multiplicative identity), the flat
-/// normal (0.5, 0.5, 1) for the normal map.
+/// normal (0.5, 0.5, 1) for the normal map, and for the anisotropy map (slot 13) the
+/// direction (1, 0) encoded as (1, 0.5) at strength 1.
 pub fn neutral_texel(slot: usize) -> [f32; 4] {
-    if slot == 2 {
-        [0.5, 0.5, 1.0, 1.0]
-    } else {
-        [1.0; 4]
+    match slot {
+        2 => [0.5, 0.5, 1.0, 1.0],
+        13 => [1.0, 0.5, 1.0, 1.0],
+        _ => [1.0; 4],
     }
+}
+
+/// `scene` with every extension on every sphere, so that each extension's map has
+/// something to scale.
+pub fn with_every_extension(mut scene: Scene) -> Scene {
+    for s in &mut scene.spheres {
+        let f = &mut s.factors;
+        f.ior = 1.7;
+        f.specular = 0.8;
+        f.specular_color = glam::Vec3::new(1.0, 0.9, 0.8);
+        f.clearcoat = 0.8;
+        f.clearcoat_roughness = 0.3;
+        f.sheen_color = glam::Vec3::new(0.8, 0.5, 0.6);
+        f.sheen_roughness = 0.6;
+        f.anisotropy_strength = 0.7;
+        f.anisotropy_rotation = 0.4;
+        f.iridescence = 0.8;
+        f.transmission = 0.6;
+        f.thickness = 0.5;
+        f.attenuation_distance = 1.0;
+        f.attenuation_color = glam::Vec3::new(0.9, 0.6, 0.3);
+    }
+    scene
 }
