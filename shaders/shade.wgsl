@@ -183,7 +183,10 @@ fn shade_light(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, incidence: 
         let r = saturate(surface.sheen_roughness);
         let alpha = r * r;
         let lobe = d_charlie(saturate(dot(n, h)), alpha) * v_sheen_charlie(dot(n, v), n_dot_l, alpha);
-        sheen = saturate(surface.sheen_color) * incidence.radiance * (lobe * cosine);
+        // Scaled by 1 / E(n.v) where E > 1 (the Lambda fit's excess), so that the stack
+        // keeps to the furnace, as the indirect light's min(E, 1).
+        let keep = 1.0 / max(sheen_e.x, 1.0);
+        sheen = saturate(surface.sheen_color) * incidence.radiance * (lobe * cosine * keep);
     }
     let layered = refshade_over_sheen(surface, base, sheen, sheen_e.x, sheen_e.y);
     var coat = vec3<f32>(0.0);

@@ -105,17 +105,15 @@ fn a_coat_over_a_white_base_keeps_to_the_furnace_in_direct_light() {
 fn sheen_over_a_white_base_keeps_to_the_furnace_in_direct_light() {
     let table = SheenLut::bake(32, &|_| {}).unwrap();
     let mut worst: f64 = 0.0;
-    for sheen_r in [0.3, 0.5, 0.8, 1.0] {
-        for nv in VIEWS {
+    // At low roughness and grazing views (E(0.02, 0.045) = 2.43) Estevez and Kulla's Λ lets
+    // the lobe alone reflect more than it receives; the pipeline scales it back
+    // (shade_light). Without that the stack returns 2.43 there.
+    for sheen_r in [0.045, 0.1, 0.3, 0.5, 0.8, 1.0] {
+        for nv in [0.02, 0.05].into_iter().chain(VIEWS) {
             let cloth = white(1.0, |f| {
                 f.sheen_color = DVec3::ONE;
                 f.sheen_roughness = sheen_r;
             });
-            // Where the lobe alone reflects more than it receives, nothing is left below it
-            // (tests/sheen.rs): the furnace holds where E(n·v) ≤ 1.
-            if table.sample(nv, sheen_r) > 1.0 {
-                continue;
-            }
             worst = worst.max(direct_furnace(&cloth, nv, 1.0, Some(&table)));
         }
     }
@@ -151,7 +149,7 @@ fn uniform_environment(
 fn every_stack_over_a_white_base_keeps_to_a_uniform_environment() {
     let table = SheenLut::bake(32, &|_| {}).unwrap();
     type Stack = (&'static str, fn(&mut MaterialFactors<f64>));
-    let stacks: [Stack; 6] = [
+    let stacks: [Stack; 7] = [
         ("coat", |f| {
             f.clearcoat = 1.0;
             f.clearcoat_roughness = 0.3;
@@ -159,6 +157,11 @@ fn every_stack_over_a_white_base_keeps_to_a_uniform_environment() {
         ("sheen", |f| {
             f.sheen_color = DVec3::ONE;
             f.sheen_roughness = 0.6;
+        }),
+        // Where E(n·v) passes 1 at grazing views.
+        ("sheen 0.045", |f| {
+            f.sheen_color = DVec3::ONE;
+            f.sheen_roughness = 0.045;
         }),
         ("transmission", |f| f.transmission = 1.0),
         ("specular 0.3", |f| f.specular = 0.3),
@@ -179,11 +182,8 @@ fn every_stack_over_a_white_base_keeps_to_a_uniform_environment() {
         // Multiple scattering: single scattering's roughness-aware Fresnel lets the base
         // alone pass the furnace at grazing views, so it is no test of the layers.
         for r in [0.1, 0.5, 1.0] {
-            for nv in VIEWS {
+            for nv in [0.02].into_iter().chain(VIEWS) {
                 let surface = white(r, extend);
-                if surface.sheen_color.x > 0.0 && table.sample(nv, surface.sheen_roughness) > 1.0 {
-                    continue;
-                }
                 let v = DVec3::new((1.0 - nv * nv).sqrt(), 0.0, nv);
                 let light = uniform_environment(&surface, nv, &table);
                 let out = shade_indirect(&surface, DVec3::Z, v, &light, Scattering::Multiple);

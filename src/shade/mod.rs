@@ -132,6 +132,10 @@ pub struct Fragment<T: Real> {
 /// times E · n·l, the sheen's Charlie lobe (`d_charlie`, `v_sheen_charlie`) over it, and the
 /// coat's lobe ([`specular_clearcoat`], height-correlated) over that.
 ///
+/// The sheen lobe is divided by E(n·v) where that passes 1 (a departure from the extension,
+/// whose Λ fit lets the lobe alone reflect up to 2.8 times what it receives), so that no
+/// stack exceeds the furnace.
+///
 /// n and v are unit vectors. `sheen_e` is the sheen table's (E(n·v), E(n·l)) at the
 /// sheen roughness, read only where the sheen colour is not black (pass zeros otherwise).
 /// Light from below the surface (n·l ≤ 0) gives 0, except what transmission lets through.
@@ -160,7 +164,11 @@ pub fn shade_light<T: Real>(
         let alpha = Alpha(r * r);
         let lobe =
             d_charlie(n.dot(h).saturate(), alpha) * v_sheen_charlie(n.dot(v), n_dot_l, alpha);
-        surface.sheen_color.saturate() * incidence.radiance * (lobe * cosine)
+        // Where the lobe reflects more than it receives (E(n·v) > 1, Estevez and Kulla's Λ
+        // at low roughness and grazing views), it is scaled to reflect what it receives, as
+        // the indirect light's min(E, 1) does, so that the stack keeps to the furnace.
+        let keep = T::ONE / sheen_e.x().max(T::ONE);
+        surface.sheen_color.saturate() * incidence.radiance * (lobe * cosine * keep)
     } else {
         T::Vec3::splat(T::ZERO)
     };
