@@ -10,7 +10,7 @@ use std::time::Instant;
 
 use refshade::gpu::Gpu;
 use refshade::light::{PunctualLight, MAX_LIGHTS};
-use refshade::render::{builtin_scene, prepare_environment, render_cpu, EnvironmentSettings};
+use refshade::render::{builtin_scene, prepare_environment, render_cpu, settings_for};
 
 const SIZE: usize = 512;
 const RUNS: usize = 5;
@@ -37,7 +37,8 @@ fn main() {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let scene = builtin_scene("grid").unwrap();
     let start = Instant::now();
-    let env = prepare_environment(&scene.env, &EnvironmentSettings::default()).unwrap();
+    // The grid has no sheen, so no sheen table (render::settings_for).
+    let env = prepare_environment(&scene.env, &settings_for(&scene)).unwrap();
     println!(
         "environment (builtin sky, 128-texel cube, 6 levels by convolution, LUT 32x32 by quadrature): {:.0} ms",
         start.elapsed().as_secs_f64() * 1e3
