@@ -261,8 +261,6 @@ fn refshade_split_lobes(surface: MaterialSurface, n_dot_v: f32, r: f32, indirect
 fn shade_indirect(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect: IndirectLight, multiscatter: u32) -> vec3<f32> {
     let n_dot_v = clamp(dot(n, v), REFSHADE_MIN_SHADE_N_DOT_V, 1.0);
     let r = clamp(surface.roughness, REFSHADE_MIN_SHADE_ROUGHNESS, 1.0);
-    let f0 = refshade_base_reflectance(surface);
-    let diffuse_weight = 1.0 - saturate(surface.metallic);
     var diffuse = diffuse_ibl(surface.albedo, indirect.irradiance);
     if surface.transmission > 0.0 {
         let t = saturate(surface.transmission);
@@ -273,13 +271,11 @@ fn shade_indirect(surface: MaterialSurface, n: vec3<f32>, v: vec3<f32>, indirect
     var light: vec3<f32>;
     if surface.specular < 1.0 || surface.iridescence > 0.0 {
         light = refshade_split_lobes(surface, n_dot_v, r, indirect, diffuse, multiscatter);
-    } else if multiscatter == 1u {
-        let e = multiscatter_ibl(f0, indirect.dfg);
-        let prefiltered = clamp(indirect.prefiltered, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
-        light = prefiltered * e + diffuse * max(vec3<f32>(1.0) - e, vec3<f32>(0.0)) * diffuse_weight;
     } else {
-        let f = fresnel_schlick_roughness(f0, n_dot_v, r);
-        light = specular_ibl(indirect.prefiltered, f0, n_dot_v, r, indirect.dfg) + diffuse * (vec3<f32>(1.0) - f) * diffuse_weight;
+        // One lobe of the mixed f0: prefiltered E + diffuse max(1 - F, 0) (1 - m).
+        let s = refshade_split_sum(refshade_base_reflectance(surface), n_dot_v, r, indirect.dfg, multiscatter);
+        let prefiltered = clamp(indirect.prefiltered, vec3<f32>(0.0), vec3<f32>(REFSHADE_RADIANCE_CAP));
+        light = prefiltered * s.e + diffuse * max(vec3<f32>(1.0) - s.f, vec3<f32>(0.0)) * (1.0 - saturate(surface.metallic));
     }
     if refshade_largest(surface.sheen_color) > 0.0 {
         let e = indirect.sheen_albedo;

@@ -8,12 +8,8 @@
 //! targets blend too); NaN becomes 0.
 
 use crate::catalogue::declare::catalogue;
-use crate::real::{Real, Vector3};
-
-#[inline]
-fn color<T: Real>(c: T::Vec3) -> T::Vec3 {
-    c.map(|x| x.clamp_to(T::ZERO, T::lit(crate::ibl::RADIANCE_CAP)))
-}
+use crate::ibl::radiance;
+use crate::real::Real;
 
 catalogue! {
     module: Blend;
@@ -29,7 +25,7 @@ catalogue! {
         #[Reflectance] dst: T::Vec3,
     ) -> T::Vec3 {
         let a = src_alpha.saturate();
-        color::<T>(src) * a + color::<T>(dst) * (T::ONE - a)
+        radiance::<T>(src) * a + radiance::<T>(dst) * (T::ONE - a)
     }
 
     /// Premultiplied over, src + dst · (1 − a): the blend state `color: One, OneMinusSrcAlpha,
@@ -42,7 +38,7 @@ catalogue! {
         #[Reflectance] src_alpha: T,
         #[Reflectance] dst: T::Vec3,
     ) -> T::Vec3 {
-        color::<T>(src) + color::<T>(dst) * (T::ONE - src_alpha.saturate())
+        radiance::<T>(src) + radiance::<T>(dst) * (T::ONE - src_alpha.saturate())
     }
 
     /// The destination alpha after over, a + d · (1 − a): the blend state

@@ -160,8 +160,9 @@ catalogue! {
     /// so that ∞ · 0 cannot make a NaN.
     pub const RADIANCE_CAP: f64 = 1e18;
 
+    /// Radiance clamped to `[0, RADIANCE_CAP]` per channel (NaN to 0), as the readers take it.
     #[inline]
-    fn radiance<T: Real>(c: T::Vec3) -> T::Vec3 {
+    pub(crate) fn radiance<T: Real>(c: T::Vec3) -> T::Vec3 {
         c.map(|x| x.clamp_to(T::ZERO, T::lit(RADIANCE_CAP)))
     }
 

@@ -13,25 +13,13 @@ use refshade::material::{
     neutral_material_texels, resolve_material, MaterialFactors, MaterialSurface,
 };
 use refshade::real::Components;
-use refshade::render::{
-    builtin_scene, prepare_environment, render_cpu, EnvironmentSettings, Image,
-};
+use refshade::render::{builtin_scene, prepare_environment, render_cpu, EnvironmentSettings};
 use refshade::shade::{shade_indirect, shade_light, IndirectLight, Scattering};
 use refshade::Roughness;
 use refshade::{Real, Vector2, Vector3};
 
-/// FNV-1a over every pixel's bits, rows in order.
-fn hash(image: &Image) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    for p in &image.pixels {
-        for c in p {
-            for b in c.to_bits().to_le_bytes() {
-                h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-            }
-        }
-    }
-    h
-}
+mod scenes;
+use scenes::image_hash as hash;
 
 /// (scene, hash of its 40 x 40 `f32` render, of its `f64` render) at 0c67200.
 const BEFORE_EXTENSIONS: [(&str, u64, u64); 3] = [

@@ -14,7 +14,7 @@ use support::adapter;
 #[path = "../../tests/scenes/mod.rs"]
 mod scenes;
 use scenes::{
-    hundred_lights, lit_grid, neutral_texel, small_env, sum_of_single_renders,
+    hundred_lights, image_hash, lit_grid, neutral_texel, small_env, sum_of_single_renders,
     with_every_extension, worst_relative,
 };
 
@@ -102,12 +102,8 @@ fn a_broken_shade_wgsl_fails_the_comparison() {
     // The diffuse weight (1 - F)(1 - m) of indirect light without its (1 - m).
     let source = refshade::wgsl::render_kernel();
     let broken = source.replace(
-        "* (vec3<f32>(1.0) - f) * diffuse_weight",
-        "* (vec3<f32>(1.0) - f)",
-    );
-    let broken = broken.replace(
-        "* max(vec3<f32>(1.0) - e, vec3<f32>(0.0)) * diffuse_weight",
-        "* max(vec3<f32>(1.0) - e, vec3<f32>(0.0))",
+        "* max(vec3<f32>(1.0) - s.f, vec3<f32>(0.0)) * (1.0 - saturate(surface.metallic))",
+        "* max(vec3<f32>(1.0) - s.f, vec3<f32>(0.0))",
     );
     assert_ne!(broken, source);
     let (bad, _) = gpu.render_with(&broken, &scene, &env, 64, 64).unwrap();
@@ -229,15 +225,10 @@ fn the_older_scenes_render_on_lavapipe_as_before_the_extensions() {
         let scene = builtin_scene(name).unwrap();
         let env = refshade::render::prepare_environment(&scene.env, &Default::default()).unwrap();
         let (image, _) = gpu.render(&scene, &env, 40, 40).unwrap();
-        // FNV-1a over every pixel's bits.
-        let mut h = 0xcbf2_9ce4_8422_2325u64;
-        for p in &image.pixels {
-            for c in p {
-                for b in c.to_bits().to_le_bytes() {
-                    h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-                }
-            }
-        }
-        assert_eq!(h, want, "{name}: the lavapipe render changed");
+        assert_eq!(
+            image_hash(&image),
+            want,
+            "{name}: the lavapipe render changed"
+        );
     }
 }

@@ -138,9 +138,9 @@ fn grids(scene: &Scene, env: &Environment) -> (Vec<[f32; 4]>, Vec<[u32; 4]>) {
         &mut env.lut.iter().map(|t| [t[0], t[1], 0.0, 0.0]),
     );
     // The sheen table, or one texel of 0 where it was left out (then no sphere reads it).
-    let (n, sheen) = match env.sheen_lut_size {
-        0 => (1, vec![0.0]),
-        n => (n, env.sheen_lut.clone()),
+    let (n, sheen): (usize, &[f32]) = match env.sheen_lut_size {
+        0 => (1, &[0.0]),
+        n => (n, &env.sheen_lut),
     };
     add(
         n,

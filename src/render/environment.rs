@@ -71,17 +71,14 @@ pub struct Environment {
 
 /// Settings for `scene`: the defaults, without the sheen table where no sphere has sheen.
 pub fn settings_for(scene: &Scene) -> EnvironmentSettings {
-    let sheen = scene
-        .spheres
-        .iter()
-        .any(|s| s.factors.sheen_color.max_element() > 0.0);
+    let defaults = EnvironmentSettings::default();
     EnvironmentSettings {
-        sheen_lut_size: if sheen {
-            EnvironmentSettings::default().sheen_lut_size
+        sheen_lut_size: if scene.has_sheen() {
+            defaults.sheen_lut_size
         } else {
             0
         },
-        ..EnvironmentSettings::default()
+        ..defaults
     }
 }
 

@@ -249,6 +249,16 @@ impl View {
     }
 }
 
+impl Scene {
+    /// Whether a sphere has sheen (a sheen colour factor that is not black), and so reads
+    /// the environment's sheen table.
+    pub fn has_sheen(&self) -> bool {
+        self.spheres
+            .iter()
+            .any(|s| s.factors.sheen_color.max_element() > 0.0)
+    }
+}
+
 /// The order the objects of `scene` are drawn in: [`draw_order`] by the distance from the
 /// eye to each centre.
 pub fn scene_draw_order(scene: &Scene) -> Vec<usize> {
@@ -293,14 +303,10 @@ pub fn validate(
             l.width > 0 && l.height > 0 && l.offset + l.width * l.height <= env.texels.len()
         });
     // The sheen table may be left out where no sphere has sheen.
-    let sheen_needed = scene
-        .spheres
-        .iter()
-        .any(|s| s.factors.sheen_color.max_element() > 0.0);
     let tables_fit = env.lut_size > 0
         && env.lut.len() == env.lut_size * env.lut_size
         && env.sheen_lut.len() == env.sheen_lut_size * env.sheen_lut_size
-        && (env.sheen_lut_size > 0 || !sheen_needed);
+        && (env.sheen_lut_size > 0 || !scene.has_sheen());
     if !levels_fit || !tables_fit {
         return Err(RenderError::Environment);
     }

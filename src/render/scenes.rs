@@ -339,11 +339,14 @@ fn extension_maps() -> Vec<Texture> {
 /// through.
 fn extensions_scene() -> Scene {
     let mut spheres = Vec::new();
-    let mut place = |row: usize, col: usize, f: MaterialFactors<f32>, map: Option<usize>| {
+    // The sphere at (row, col); `map`, the texture `row` of extension_maps in the slot of
+    // that name.
+    let mut place = |row: usize, col: usize, f: MaterialFactors<f32>, map: Option<&str>| {
         let center = [col as f32 - 2.0, 2.5 - row as f32, 0.0];
         let mut s = sphere(center, 0.42, f);
-        if let Some(t) = map {
-            *s.maps.slot_mut(8 + [0, 1, 5, 4, 3, 2][t]) = Some(t);
+        if let Some(name) = map {
+            let slot = MAP_NAMES.iter().position(|n| *n == name).unwrap();
+            *s.maps.slot_mut(slot) = Some(row);
         }
         spheres.push(s);
     };
@@ -384,6 +387,8 @@ fn extensions_scene() -> Scene {
         })
     };
     let orange = [0.95, 0.55, 0.2];
+    // Each row: the material without the extension, four with it (the last with its map),
+    // and the map's slot.
     let rows = [
         (
             coat,
@@ -393,6 +398,7 @@ fn extensions_scene() -> Scene {
                 with_coat(0.5),
                 with_coat(1.0),
             ],
+            "clearcoat",
         ),
         (
             cloth,
@@ -402,6 +408,7 @@ fn extensions_scene() -> Scene {
                 with_sheen(pink, 1.0),
                 with_sheen([1.0; 3], 1.0),
             ],
+            "sheen",
         ),
         (
             brushed,
@@ -411,6 +418,7 @@ fn extensions_scene() -> Scene {
                 with_anisotropy(0.95),
                 with_anisotropy(0.8),
             ],
+            "anisotropy",
         ),
         (
             film,
@@ -420,6 +428,7 @@ fn extensions_scene() -> Scene {
                 with_film(100.0, 650.0),
                 with_film(200.0, 800.0),
             ],
+            "iridescence",
         ),
         (
             glass,
@@ -429,6 +438,7 @@ fn extensions_scene() -> Scene {
                 with_transmission(0.1, 0.8, orange),
                 with_transmission(0.1, 0.8, [1.0; 3]),
             ],
+            "transmission",
         ),
         (
             green,
@@ -438,12 +448,13 @@ fn extensions_scene() -> Scene {
                 edit(green, |f| f.specular = 0.3),
                 green,
             ],
+            "specular",
         ),
     ];
-    for (row, (plain, settings)) in rows.into_iter().enumerate() {
+    for (row, (plain, settings, slot)) in rows.into_iter().enumerate() {
         place(row, 0, plain, None);
         for (k, f) in settings.into_iter().enumerate() {
-            place(row, k + 1, f, (k == 3).then_some(row));
+            place(row, k + 1, f, (k == 3).then_some(slot));
         }
     }
     let behind = point_light([0.5, 0.0, -4.0], [1.0, 0.95, 0.85], 30.0);

@@ -13,7 +13,7 @@ use crate::material::{
 use crate::normal::perturb_normal;
 use crate::real::{Real, Vector2, Vector3};
 use crate::shade::{
-    anisotropic_bent_normal, display_color, shade_fragment, shade_lights, IndirectLight,
+    anisotropic_bent_normal, display_color, has_sheen, shade_fragment, shade_lights, IndirectLight,
 };
 use crate::transmission::refraction_direction;
 
@@ -422,8 +422,7 @@ fn shade_hit<T: Real>(p: &Prepared<T>, s: &Sphere, x: T, y: T, d: T::Vec3, t: T)
         indirect.clearcoat_dfg =
             sample_lut::<T>(p.env, dfg_lut_uv(n_c_dot_v, crate::real::Roughness(r_c)));
     }
-    let has_sheen = surface.sheen_color.dot(surface.sheen_color) > T::ZERO;
-    let sheen_v = if has_sheen {
+    let sheen_v = if has_sheen(&surface) {
         let (_, lod_s) = lod_of(p.env, surface.sheen_roughness);
         indirect.sheen_prefiltered = sample_environment::<T>(p.env, reflect_view::<T>(n, v), lod_s);
         indirect.sheen_albedo = sample_sheen(p.env, n_dot_v, surface.sheen_roughness);

@@ -12,7 +12,7 @@ use crate::brdf::{
     metallic_fresnel, MIN_SHADE_N_DOT_V, MIN_SHADE_ROUGHNESS,
 };
 use crate::clearcoat::{clearcoat_layer, CLEARCOAT_F0};
-use crate::ibl::{multiscatter_ibl, RADIANCE_CAP};
+use crate::ibl::{multiscatter_ibl, radiance};
 use crate::iridescence::fresnel_iridescence;
 use crate::light::Incidence;
 use crate::material::MaterialSurface;
@@ -43,11 +43,6 @@ pub(super) fn base_reflectance<T: Real>(surface: &MaterialSurface<T>) -> T::Vec3
 #[inline]
 fn largest<T: Real>(c: T::Vec3) -> T {
     c.x().max(c.y()).max(c.z())
-}
-
-#[inline]
-pub(super) fn radiance<T: Real>(c: T::Vec3) -> T::Vec3 {
-    c.map(|x| x.clamp_to(T::ZERO, T::lit(RADIANCE_CAP)))
 }
 
 /// KHR_materials_iridescence's Fresnel of the metallic mix at cosine c: the film over the
@@ -180,7 +175,7 @@ pub(super) fn over_sheen<T: Real>(
 
 /// Whether the sheen colour is not black (NaN reads as black, as `saturate` reads it).
 #[inline]
-pub(super) fn has_sheen<T: Real>(surface: &MaterialSurface<T>) -> bool {
+pub(crate) fn has_sheen<T: Real>(surface: &MaterialSurface<T>) -> bool {
     largest::<T>(surface.sheen_color) > T::ZERO
 }
 
@@ -260,7 +255,7 @@ pub(super) fn transmitted_light<T: Real>(
 /// diffuse gives up, for a lobe of f0: the multiple-scattering E of [`multiscatter_ibl`]
 /// (F = E), or single scattering's F_r · scale + bias (F = F_r, roughness-aware).
 #[inline]
-fn split_sum<T: Real>(
+pub(super) fn split_sum<T: Real>(
     f0: T::Vec3,
     n_dot_v: T,
     roughness: Roughness<T>,

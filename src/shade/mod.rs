@@ -17,12 +17,12 @@
 //! without extensions costs what the core model costs and shades bit for bit as it does
 //! (tests/absent_extensions.rs).
 
-use crate::brdf::{d_charlie, fresnel_schlick_roughness, MIN_SHADE_N_DOT_V, MIN_SHADE_ROUGHNESS};
+use crate::brdf::{d_charlie, MIN_SHADE_N_DOT_V, MIN_SHADE_ROUGHNESS};
 use crate::catalogue::declare::catalogue;
 use crate::choice::choice;
 use crate::clearcoat::{specular_clearcoat, CoatVisibility, CLEARCOAT_F0};
 use crate::color::{encode_color, Transfer};
-use crate::ibl::{diffuse_ibl, multiscatter_ibl, specular_ibl};
+use crate::ibl::{diffuse_ibl, radiance};
 use crate::light::{light_incidence, Incidence, PunctualLight, MAX_LIGHTS};
 use crate::material::MaterialSurface;
 use crate::real::{Alpha, Real, Roughness, Vector2, Vector3};
@@ -31,9 +31,10 @@ use crate::tonemap::{tonemap, Tonemapper};
 use crate::transmission::volume_attenuation;
 
 mod layers;
+pub(crate) use layers::has_sheen;
 use layers::{
-    anisotropy_frame, base_brdf, base_reflectance, coat_fresnel, coat_normal, has_sheen,
-    over_sheen, radiance, split_lobes, transmitted_light, under_coat,
+    anisotropy_frame, base_brdf, base_reflectance, coat_fresnel, coat_normal, over_sheen,
+    split_lobes, split_sum, transmitted_light, under_coat,
 };
 
 /// What a fragment read from the image-based light.
@@ -196,9 +197,10 @@ pub fn shade_light<T: Real>(
 }
 
 /// Direct light from `lights` (the first [`MAX_LIGHTS`] of them), summed in order: the
-/// one pass over a `LightList` that leaves the loop at its count. `sheen_albedo(n·l)` reads
-/// the sheen table at the sheen roughness, and `sheen_albedo_v` is its E(n·v); both are
-/// used only where the sheen colour is not black (`|_| 0` and 0 otherwise).
+/// one pass over a `LightList` that leaves the loop at its count. `sheen_e_v` is the sheen
+/// table's E(n·v) at the sheen roughness and `sheen_e_l(n·l)` reads its E(n·l): the two
+/// components of [`shade_light`]'s `sheen_e`, used only where the sheen colour is not black
+/// (pass 0 and `|_| 0` otherwise).
 ///
 /// Rust only: WGSL cannot pass a pointer to a uniform or storage array into a function, and
 /// a by-value `LightList` is a 6.4 KB local copy indexed in a loop, which drivers lower badly
@@ -214,8 +216,8 @@ pub fn shade_lights<T: Real>(
     position: T::Vec3,
     lights: &[PunctualLight<T>],
     transfer: Transfer,
-    sheen_albedo_v: T,
-    sheen_albedo: impl Fn(T) -> T,
+    sheen_e_v: T,
+    sheen_e_l: impl Fn(T) -> T,
 ) -> T::Vec3 {
     let count = lights.len().min(MAX_LIGHTS);
     let sheen = has_sheen(surface);
@@ -223,11 +225,11 @@ pub fn shade_lights<T: Real>(
     for light in &lights[..count] {
         let incidence = light_incidence(light, position, transfer);
         let e_l = if sheen {
-            sheen_albedo(n.dot(incidence.l).saturate())
+            sheen_e_l(n.dot(incidence.l).saturate())
         } else {
             T::ZERO
         };
-        sum = sum + shade_light(surface, n, v, &incidence, T::Vec2::new(sheen_albedo_v, e_l));
+        sum = sum + shade_light(surface, n, v, &incidence, T::Vec2::new(sheen_e_v, e_l));
     }
     sum
 }
@@ -237,7 +239,7 @@ pub fn shade_lights<T: Real>(
 /// too. Single scattering
 /// ([`Scattering::Single`]): specular_ibl + (1 − F_r)(1 − metallic) · diffuse_ibl, F_r the
 /// roughness-aware Fresnel at n·v. Multiple scattering ([`Scattering::Multiple`]): E = FssEss + FmsEms of
-/// [`multiscatter_ibl`] weights the prefiltered radiance, and (1 − E)(1 − metallic) the
+/// [`multiscatter_ibl`](crate::ibl::multiscatter_ibl) weights the prefiltered radiance, and (1 − E)(1 − metallic) the
 /// diffuse [Fdez-Agüera 2019], which conserves energy: a white dielectric or metal in a uniform
 /// environment reflects it exactly.
 ///
@@ -264,9 +266,6 @@ pub fn shade_indirect<T: Real>(
             .roughness
             .clamp_to(T::lit(MIN_SHADE_ROUGHNESS), T::ONE),
     );
-    let f0 = base_reflectance(surface);
-    let one = T::Vec3::splat(T::ONE);
-    let diffuse_weight = T::ONE - surface.metallic.saturate();
     let mut diffuse = diffuse_ibl::<T>(surface.albedo, indirect.irradiance);
     if surface.transmission > T::ZERO {
         let t = surface.transmission.saturate();
@@ -280,14 +279,14 @@ pub fn shade_indirect<T: Real>(
     }
     let mut light = if surface.specular < T::ONE || surface.iridescence > T::ZERO {
         split_lobes(surface, n_dot_v, roughness, indirect, diffuse, scattering)
-    } else if scattering == Scattering::Multiple {
-        let e = multiscatter_ibl::<T>(f0, indirect.dfg);
-        let prefiltered = radiance::<T>(indirect.prefiltered);
-        prefiltered * e + diffuse * (one - e).map(|x| x.max(T::ZERO)) * diffuse_weight
     } else {
-        let f = fresnel_schlick_roughness::<T>(f0, n_dot_v, roughness);
-        specular_ibl::<T>(indirect.prefiltered, f0, n_dot_v, roughness, indirect.dfg)
-            + diffuse * (one - f) * diffuse_weight
+        // One lobe of the mixed f0: the prefiltered radiance times E, the diffuse times
+        // 1 − F (never below 0: single scattering's F_r is at most 1 already) and 1 − metallic.
+        let f0 = base_reflectance(surface);
+        let (e, f) = split_sum(f0, n_dot_v, roughness, indirect.dfg, scattering);
+        let kept = (T::Vec3::splat(T::ONE) - f).map(|x| x.max(T::ZERO));
+        radiance::<T>(indirect.prefiltered) * e
+            + diffuse * kept * (T::ONE - surface.metallic.saturate())
     };
     if has_sheen(surface) {
         let e = indirect.sheen_albedo;

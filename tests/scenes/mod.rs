@@ -5,8 +5,22 @@
 use refshade::env::Source;
 use refshade::light::{PunctualLight, MAX_LIGHTS};
 use refshade::render::{
-    builtin_scene, prepare_environment, Environment, EnvironmentSettings, Scene,
+    builtin_scene, prepare_environment, Environment, EnvironmentSettings, Image, Scene,
 };
+
+/// FNV-1a over the bits of every pixel, rows in order: a render's fingerprint, to hold it
+/// bit for bit to one taken earlier.
+pub fn image_hash(image: &Image) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for p in &image.pixels {
+        for c in p {
+            for b in c.to_bits().to_le_bytes() {
+                h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+            }
+        }
+    }
+    h
+}
 
 /// A small environment, quick to prepare: the identities the tests check do not depend on its
 /// size.
