@@ -49,14 +49,17 @@ fn specular_transmission_thin(
 }
 
 // Beer-Lambert attenuation through the volume: c^(d / d_att), as 2^(ratio log2 c) with c = 0
-// apart (0^0 = 1, 0^x = 0), since WGSL's pow is undefined at 0.
+// apart (0^0 = 1, 0^x = 0), since WGSL's pow is undefined at 0. The ratio is splatted to a
+// vec3 before the product: Mesa's GLSL compiler folds exp2(y * log2(x)) with a scalar y into
+// pow(x, y) and, on constant arguments, takes y's missing components as 0
+// (`mesa-glsl-pow-scalar-exponent` in the catalogue's known defects).
 // c^(d / d_att)  [Beer 1852; Lambert 1760; Khronos KHR_materials_volume]
 fn volume_attenuation(attenuation_color: vec3<f32>, attenuation_distance: f32, distance: f32) -> vec3<f32> {
     let d = max(distance, 0.0);
     let d_att = max(attenuation_distance, 1.17549435e-38);
     let ratio = clamp(d / d_att, 0.0, 1e18);
     let c = saturate(attenuation_color);
-    let powered = exp2(ratio * log2(max(c, vec3<f32>(1.17549435e-38))));
+    let powered = exp2(vec3<f32>(ratio) * log2(max(c, vec3<f32>(1.17549435e-38))));
     let at_zero = select(vec3<f32>(1.0), vec3<f32>(0.0), ratio > 0.0);
     return select(at_zero, powered, c > vec3<f32>(0.0));
 }

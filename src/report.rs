@@ -452,3 +452,14 @@ pub struct AdapterReport {
     /// The driver and its version.
     pub driver: String,
 }
+
+impl AdapterReport {
+    /// The adapter as known defects are matched against it.
+    pub fn id(&self) -> crate::catalogue::AdapterId<'_> {
+        crate::catalogue::AdapterId {
+            name: &self.name,
+            backend: &self.backend,
+            driver: &self.driver,
+        }
+    }
+}

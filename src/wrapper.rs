@@ -158,17 +158,21 @@ fn refshade_harness_vs(@builtin(vertex_index) v: u32) -> @builtin(position) vec4
 ";
 
 /// The fragment wrapper: a full-screen triangle whose fragment (x, y) evaluates row
-/// y · width + x into an `Rgba32Float` target.
+/// y · width + x and writes the result's `f32` bits into an `Rgba32Uint` target (renderable
+/// on every backend, and exact: see `gpu::run`).
 pub fn fragment_wrapper(library: &str, sig: &Signature) -> String {
     let (mut s, body) = wrapper_parts(library, sig, "fragment");
     s.push_str(FULL_SCREEN_VERTEX);
-    s.push_str("@fragment\nfn refshade_harness_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {\n");
+    s.push_str("@fragment\nfn refshade_harness_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<u32> {\n");
     s.push_str("    let i = u32(frag.y) * refshade_harness_params.width + u32(frag.x);\n");
-    s.push_str("    if i >= refshade_harness_params.count { return vec4<f32>(0.0); }\n");
+    s.push_str("    if i >= refshade_harness_params.count { return vec4<u32>(0u); }\n");
     s.push_str(&body);
     let mut c: Vec<String> = sig.components().iter().map(|c| c.to_string()).collect();
     c.resize(4, "0.0".to_string());
-    s.push_str(&format!("    return vec4<f32>({});\n}}\n", c.join(", ")));
+    s.push_str(&format!(
+        "    return bitcast<vec4<u32>>(vec4<f32>({}));\n}}\n",
+        c.join(", ")
+    ));
     s
 }
 

@@ -206,6 +206,13 @@ pub fn report_json(r: &FunctionReport) -> Value {
     })
 }
 
+/// The known defects of the adapter, whichever functions they affect.
+fn adapter_defects(g: &Gpu) -> impl Iterator<Item = &'static catalogue::KnownDefect> + '_ {
+    catalogue::KNOWN_DEFECTS
+        .iter()
+        .filter(|d| d.drivers.contain(g.adapter().id()))
+}
+
 fn to_json(
     device: Option<&Gpu>,
     seed: u64,
@@ -215,7 +222,8 @@ fn to_json(
 ) -> Value {
     let adapter = device.map(|g| {
         let a = g.adapter();
-        json!({"name": a.name, "backend": a.backend, "driver": a.driver})
+        let defects: Vec<&str> = adapter_defects(g).map(|d| d.name).collect();
+        json!({"name": a.name, "backend": a.backend, "driver": a.driver, "known_defects": defects})
     });
     let mut functions: Vec<Value> = reports.iter().map(report_json).collect();
     functions.extend(
@@ -237,6 +245,14 @@ fn print_table(
         Some(g) => {
             let a = g.adapter();
             println!("adapter: {} ({}, {})", a.name, a.backend, a.driver);
+            for d in adapter_defects(g) {
+                let rows = if d.functions.is_empty() {
+                    "refshade's WGSL avoids it".to_string()
+                } else {
+                    format!("its rows are left out of {}", d.functions.join(", "))
+                };
+                println!("known defect of this adapter: {} ({rows}; see `refshade check --json`)", d.name);
+            }
         }
         None => println!("adapter: none (CPU f32 column only; `apt-get install mesa-vulkan-drivers` provides lavapipe)"),
     }

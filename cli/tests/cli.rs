@@ -978,9 +978,23 @@ mod peak;
 #[cfg(unix)]
 #[test]
 fn check_memory_does_not_grow_with_the_count() {
+    // Memory is the point, not the adapter's verdict: exit 0 or 1, as long as every row went
+    // through every path (an error on a path would have ended the run early).
     let at = |count: &str| {
         let run = peak::run(&["check", "--only", "d_ggx", "--count", count, "--json"]);
-        assert_eq!(run.code, 0, "check --count {count}");
+        assert!(
+            matches!(run.code, 0 | 1),
+            "check --count {count}: exit {}",
+            run.code
+        );
+        let report: serde_json::Value = serde_json::from_str(&run.stdout).expect("one JSON object");
+        let d_ggx = &report["functions"][0];
+        assert!(d_ggx["error"].is_null(), "check --count {count}: {d_ggx}");
+        assert_eq!(
+            d_ggx["count"].as_u64(),
+            count.parse().ok(),
+            "check --count {count}: {d_ggx}"
+        );
         run.peak_mb
     };
     let (small, large) = (at("100000"), at("10000000"));

@@ -296,8 +296,7 @@ fn fragment_perturb_normal_takes_the_derivatives_of_the_fragment_stage() {
             "{}\nfn texel_at(frag: vec4<f32>) -> vec3<f32> {{
     return vec3<f32>(fract(frag.x * 0.37), fract(frag.y * 0.23), 0.5 + 0.5 * fract(frag.x * 0.11 + frag.y * 0.07));
 }}
-@fragment
-fn refshade_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<f32> {{
+fn refshade_fs(frag: vec4<f32>) -> vec4<f32> {{
     let position = vec3<f32>(0.01 * frag.x, 0.02 * frag.y, 0.003 * frag.x);
     let uv = vec2<f32>(frag.x / 64.0, 1.0 - frag.y / 32.0);
     let n = normalize(vec3<f32>(-0.003, 0.0, 0.01));

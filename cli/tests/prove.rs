@@ -123,9 +123,10 @@ fn the_lobe_without_its_denominator_fails_the_furnace_and_the_fixed_one_passes()
     let (fixed, code) = json(&["--shader", &shader("cook_torrance.wgsl"), "--brdf", CALL]);
     assert_eq!(code, Some(0), "{fixed}");
     assert_eq!(fixed["pass"], true);
+    let device = fixed["device"].as_str().unwrap();
     assert!(
-        fixed["device"].as_str().unwrap().contains("Vulkan")
-            || std::env::var("REFSHADE_REQUIRE_GPU").is_err()
+        support::required_backend().is_none_or(|b| device.contains(&b)),
+        "{device}"
     );
 }
 

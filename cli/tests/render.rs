@@ -172,11 +172,27 @@ fn a_hundred_lights_on_the_gpu_sum_like_their_single_renders() {
     println!("GPU: hundred lights vs the sum of singles, worst relative {worst:.2e}");
     // f32 sums of 100 terms in another order: a few ulps per term.
     assert!(worst < 2e-5, "{worst:e}");
-    // And the GPU's hundred-light image is the CPU's.
-    let cpu = render_cpu::<f32>(&lit_grid(lights), &env, size, size).unwrap();
-    let rgb: Vec<[f64; 3]> = all.iter().map(|p| [p[0], p[1], p[2]]).collect();
-    let close = worst_relative(&cpu.pixels, &rgb, 1e-2);
-    assert!(close < 1e-3, "CPU vs GPU, hundred lights: {close:e}");
+    // And the GPU's hundred-light image is the f64 reference's, as closely as f32 allows at
+    // each pixel: within 1e-3 relative (to no less than 0.01), plus four times the CPU f32
+    // render's own error there. Near a sharp highlight the f32 half vector's rounding moves
+    // GGX by parts in a thousand (2.6e-3 at one pixel of this scene, in the CPU f32 render
+    // and lavapipe's alike); Mesa's GL rounds it elsewhere, 3.0e-3 from the CPU f32 render
+    // and 4.3e-4 from the reference.
+    let scene = lit_grid(lights);
+    let cpu = render_cpu::<f32>(&scene, &env, size, size).unwrap();
+    let reference = render_cpu::<f64>(&scene, &env, size, size).unwrap();
+    let mut worst = 0.0f64;
+    for ((gpu, cpu), want) in all.iter().zip(&cpu.pixels).zip(&reference.pixels) {
+        for c in 0..3 {
+            let allowed = 1e-3 * want[c].abs().max(1e-2) + 4.0 * (cpu[c] - want[c]).abs();
+            worst = worst.max((gpu[c] - want[c]).abs() / allowed);
+        }
+    }
+    println!("GPU vs the f64 reference, hundred lights: worst {worst:.3} of the bound");
+    assert!(
+        worst <= 1.0,
+        "GPU vs the f64 reference, hundred lights: {worst:.3} of the bound"
+    );
 }
 
 #[test]

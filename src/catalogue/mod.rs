@@ -18,7 +18,9 @@ mod domain;
 mod present;
 
 pub use declare::{Reader, Slot};
-pub use defects::{defects_for, KnownDefect, KNOWN_DEFECTS, LLVMPIPE_LOOP_LIMIT};
+pub use defects::{
+    defects_for, AdapterId, Drivers, KnownDefect, KNOWN_DEFECTS, LLVMPIPE_LOOP_LIMIT,
+};
 pub use domain::{Arg, Domain, NarrowError, Shape};
 pub use present::{listing, markdown_table};
 

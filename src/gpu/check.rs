@@ -116,7 +116,7 @@ impl Gpu {
             report.tolerance.abs.max(f32::MIN_POSITIVE as f64),
         );
         // Rows a known defect of this adapter makes wrong are left out, by name.
-        let defects = term.map_or_else(Vec::new, |t| defects_for(&self.adapter().name, t));
+        let defects = term.map_or_else(Vec::new, |t| defects_for(self.adapter().id(), t));
         let mut rows = Rows {
             defects: &defects,
             left_out: vec![0; defects.len()],

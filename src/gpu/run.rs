@@ -10,6 +10,21 @@ use crate::wrapper::{
     compute_wrapper, fragment_wrapper, literal_wrapper, Signature, FULL_SCREEN_VERTEX,
 };
 
+/// The target of every fragment path: the results' `f32` bits, bit-cast to `u32`. Every wgpu
+/// backend renders to `Rgba32Uint` (one of WebGPU's core formats), where `Rgba32Float` is not
+/// renderable on OpenGL and GLES adapters without `EXT_color_buffer_float` (Mesa's llvmpipe
+/// through GL, for one); and a bit-cast keeps every bit, NaN payloads and subnormals
+/// included, where a float target may canonicalise or flush them.
+const FRAGMENT_TARGET: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Uint;
+
+/// The entry point the harness adds around a user's `refshade_fs` (see
+/// [`Gpu::run_fragment_shader`]), writing its result's bits to [`FRAGMENT_TARGET`].
+const USER_FRAGMENT_ENTRY: &str = "@fragment
+fn refshade_harness_fs(@builtin(position) frag: vec4<f32>) -> @location(0) vec4<u32> {
+    return bitcast<vec4<u32>>(refshade_fs(frag));
+}
+";
+
 impl Gpu {
     /// Runs the compute wrapper of `sig` (over `library`) on every row of `batch`, returning
     /// the results flattened, `sig.output.len()` per row.
@@ -209,7 +224,7 @@ impl Gpu {
     }
 
     /// Runs the fragment wrapper of `sig` on every row of `batch` through a render pipeline
-    /// into an `Rgba32Float` target, returning the results flattened as
+    /// into a [`FRAGMENT_TARGET`], returning the results flattened as
     /// [`Gpu::run_compute`] does.
     pub fn run_fragment(
         &self,
@@ -233,7 +248,7 @@ impl Gpu {
             self.full_screen_pipeline(
                 &sig.name,
                 &module,
-                wgpu::TextureFormat::Rgba32Float,
+                FRAGMENT_TARGET,
                 None,
                 "refshade_harness_fs",
             )
@@ -248,7 +263,6 @@ impl Gpu {
         sig: &Signature,
         batch: &Batch,
     ) -> Result<Vec<f32>, GpuError> {
-        let format = wgpu::TextureFormat::Rgba32Float;
         let os = sig.output.len();
         let mut out = Vec::with_capacity(batch.len() * os);
         for first in (0..batch.len()).step_by(CHUNK_ROWS) {
@@ -264,7 +278,7 @@ impl Gpu {
             let mut groups = self.empty_groups(|g| pipeline.get_bind_group_layout(g), sig.group);
             groups.push(bind);
             let texels = self.draw_and_read(
-                format,
+                FRAGMENT_TARGET,
                 FRAGMENT_WIDTH,
                 height,
                 16,
@@ -315,12 +329,15 @@ impl Gpu {
             })
     }
 
-    /// Runs your fragment shader over a `width` × `height` `Rgba32Float` target and returns
-    /// its pixels, row-major from the top: `source` (your WGSL, with any library modules it
-    /// calls prepended) must define `refshade_fs(@builtin(position) frag: vec4<f32>) ->
-    /// @location(0) vec4<f32>` and no bindings; the full-screen vertex stage `refshade_harness_vs`
-    /// ([`FULL_SCREEN_VERTEX`]) is added. For what only a fragment stage can do, such as
-    /// `dpdx`/`dpdy` (`fragment_perturb_normal`). Width and height are at most 4096.
+    /// Runs your fragment shader over a `width` × `height` target and returns its pixels,
+    /// row-major from the top: `source` (your WGSL, with any library modules it calls
+    /// prepended) must define `fn refshade_fs(frag: vec4<f32>) -> vec4<f32>`, a plain function
+    /// of the fragment's `@builtin(position)`, and no bindings. The harness adds the
+    /// full-screen vertex stage `refshade_harness_vs` ([`FULL_SCREEN_VERTEX`]) and the
+    /// fragment entry point `refshade_harness_fs`, which calls it and writes its bits to an
+    /// `Rgba32Uint` target, so that every backend runs it and every bit comes back. For what
+    /// only a fragment stage can do, such as `dpdx`/`dpdy` (`fragment_perturb_normal`).
+    /// Width and height are at most 4096.
     pub fn run_fragment_shader(
         &self,
         source: &str,
@@ -332,17 +349,16 @@ impl Gpu {
         }
         let module = self.module(
             "fragment shader",
-            &format!("{source}\n{FULL_SCREEN_VERTEX}"),
+            &format!("{source}\n{USER_FRAGMENT_ENTRY}{FULL_SCREEN_VERTEX}"),
         )?;
-        let format = wgpu::TextureFormat::Rgba32Float;
         let (pipeline, bind) = self
             .scoped(|| {
                 let pipeline = self.full_screen_pipeline(
                     "fragment shader",
                     &module,
-                    format,
+                    FRAGMENT_TARGET,
                     None,
-                    "refshade_fs",
+                    "refshade_harness_fs",
                 );
                 let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: None,
@@ -353,7 +369,7 @@ impl Gpu {
             })
             .map_err(|e| GpuError::shader("refshade_fs", e))?;
         let texels = self.draw_and_read(
-            format,
+            FRAGMENT_TARGET,
             width,
             height,
             16,
