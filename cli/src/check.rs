@@ -222,7 +222,11 @@ fn to_json(
 ) -> Value {
     let adapter = device.map(|g| {
         let a = g.adapter();
-        let defects: Vec<&str> = adapter_defects(g).map(|d| d.name).collect();
+        let defects: Vec<Value> = adapter_defects(g)
+            .map(
+                |d| json!({"name": d.name, "functions": d.functions, "explanation": d.explanation}),
+            )
+            .collect();
         json!({"name": a.name, "backend": a.backend, "driver": a.driver, "known_defects": defects})
     });
     let mut functions: Vec<Value> = reports.iter().map(report_json).collect();
