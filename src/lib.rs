@@ -9,6 +9,8 @@ pub mod choice;
 pub mod clearcoat;
 pub mod color;
 pub mod env;
+#[cfg(feature = "eval")]
+pub mod eval;
 pub mod fresnel;
 #[cfg(feature = "gpu")]
 pub mod gpu;

@@ -148,6 +148,13 @@ limits! {
     /// 16 MiB is far past any shader a person writes; the file is not read past it.
     pub const MAX_SHADER_BYTES: u64 = 16 << 20;
     bounds "`check --shader` files";
+
+    /// One call under the naga IR evaluator runs at most this many loop iterations, all its
+    /// loops and its callees' together: a runaway loop is an error, never a hang. 2^26 covers
+    /// a `dfg` or `sheen_albedo` call at the 2^24 samples they clamp to (one iteration a
+    /// sample, one a block of 256) four times over.
+    pub const EVAL_LOOP_BUDGET: u64 = 1 << 26;
+    bounds "loop iterations of one evaluated call";
 }
 
 #[cfg(test)]

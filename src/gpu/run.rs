@@ -224,7 +224,7 @@ impl Gpu {
     }
 
     /// Runs the fragment wrapper of `sig` on every row of `batch` through a render pipeline
-    /// into a [`FRAGMENT_TARGET`], returning the results flattened as
+    /// into an `Rgba32Uint` target (the bits of the results), returning them flattened as
     /// [`Gpu::run_compute`] does.
     pub fn run_fragment(
         &self,

@@ -1,0 +1,127 @@
+//! A catalogue entry's WGSL twin checked in a number model, without a GPU: the same rows as
+//! `refshade check` (the plan's domain rows, streamed, and the edge cases), each evaluated by
+//! the naga IR evaluator and measured against the `f64` reference with the entry's GPU bound.
+//! The report's `gpu` and `edges` columns are the model's; `cpu_f32` is the Rust `f32` body,
+//! and `bit_identical` says on how many rows the model's result has the Rust body's bits.
+
+use super::rows::{CompileError, Compiled};
+use super::{EvalError, Float};
+use crate::catalogue::{Entry, Shape};
+use crate::inputs::{stream_inputs, Batch, Plan};
+use crate::measure::evaluate;
+use crate::report::{check_chunk_rows, DefectRows, FunctionReport, Tally};
+
+/// Why a model check did not run.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ModelError {
+    /// The twin did not parse or validate.
+    Compile(CompileError),
+    /// A row could not be evaluated.
+    Eval(EvalError),
+}
+
+impl core::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ModelError::Compile(e) => write!(f, "{e}"),
+            ModelError::Eval(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Every row of `batch` through `compiled` under `budget`, on every available core: each
+/// row's result, `None` where its loops ran past the budget.
+fn run_parallel<F: Float>(
+    compiled: &Compiled,
+    shapes: &[Shape],
+    batch: &Batch,
+    budget: u64,
+) -> Result<Vec<Option<Vec<f32>>>, EvalError> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let per_thread = batch.len().div_ceil(threads).max(1);
+    let parts: Vec<Result<Vec<Option<Vec<f32>>>, EvalError>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..batch.len())
+            .step_by(per_thread)
+            .map(|first| {
+                scope.spawn(move || {
+                    (first..batch.len().min(first + per_thread))
+                        .map(|i| match compiled.run_row::<F>(shapes, batch, i, budget) {
+                            Ok(v) => Ok(Some(v)),
+                            Err(EvalError::LoopBudget { .. }) => Ok(None),
+                            Err(e) => Err(e),
+                        })
+                        .collect()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("an evaluator thread panicked"))
+            .collect()
+    });
+    let mut out = Vec::new();
+    for p in parts {
+        out.extend(p?);
+    }
+    Ok(out)
+}
+
+/// The name under which rows past the loop budget are left out of a model check's verdicts.
+pub const PAST_THE_BUDGET: &str = "past-the-loop-budget";
+
+/// Checks `entry`'s WGSL twin in the model `F` over `plan`'s domain rows and edge cases
+/// (the hostile table is not run here), each call's loops under `budget` iterations: rows
+/// past it are left out of the verdicts and counted under [`PAST_THE_BUDGET`] in the
+/// report's `defects`.
+pub fn check_entry<F: Float>(
+    entry: &Entry,
+    plan: &Plan,
+    budget: u64,
+) -> Result<FunctionReport, ModelError> {
+    let compiled = Compiled::entry(entry).map_err(ModelError::Compile)?;
+    let shapes: Vec<Shape> = entry.args.iter().map(|a| a.shape).collect();
+    let os = entry.output.len();
+    let tolerance = entry.gpu_bound();
+    let mut streamed = stream_inputs(entry.args, plan);
+    let chunk_rows = check_chunk_rows(entry.real_slots(), entry.uint_slots(), os);
+    let mut model = Tally::new(os, tolerance);
+    let mut edges = Tally::new(os, tolerance);
+    let mut cpu = Tally::new(os, entry.tolerance);
+    let mut left_out = 0;
+    let mut add = |tally: &mut Tally, first: usize, batch: &Batch| -> Result<(), ModelError> {
+        let (reference, cpu32) = evaluate(entry, batch);
+        let results =
+            run_parallel::<F>(&compiled, &shapes, batch, budget).map_err(ModelError::Eval)?;
+        let kept: Vec<usize> = (0..batch.len()).filter(|&i| results[i].is_some()).collect();
+        left_out += batch.len() - kept.len();
+        let values: Vec<f32> = results.into_iter().flatten().flatten().collect();
+        tally.add(batch, first, &kept, &values, &reference, Some(&cpu32));
+        let all: Vec<usize> = (0..batch.len()).collect();
+        cpu.add(batch, first, &all, &cpu32, &reference, None);
+        Ok(())
+    };
+    while let Some((first, chunk)) = streamed.domain.next_chunk(chunk_rows) {
+        add(&mut model, first, &chunk)?;
+    }
+    add(&mut edges, streamed.domain.len(), &streamed.edges)?;
+    let mut report = FunctionReport {
+        name: entry.name.to_string(),
+        count: model.count() + edges.count(),
+        tolerance,
+        gpu: Some(model.finish()),
+        edges: Some(edges.finish()),
+        cpu_f32: Some(cpu.finish()),
+        defects: (left_out > 0)
+            .then_some(DefectRows {
+                name: PAST_THE_BUDGET,
+                rows: left_out,
+            })
+            .into_iter()
+            .collect(),
+        ..FunctionReport::default()
+    };
+    report.settle();
+    Ok(report)
+}
