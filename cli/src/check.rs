@@ -43,6 +43,10 @@ pub struct CheckArgs {
     /// The hostile table: skip it, report its verdict without counting it, or fail on it.
     #[arg(long, default_value = "report", value_parser = hostile_policy)]
     pub hostile: HostilePolicy,
+    /// What evaluates the WGSL: `gpu` (the adapter, default) or `exact` (the naga IR
+    /// evaluator, every operation correctly rounded in f32; no GPU needed).
+    #[arg(long, default_value = "gpu", value_parser = model)]
+    pub model: Model,
     /// Your shader to check instead of the catalogue: .wgsl, or GLSL (.glsl, .frag, .vert, .comp).
     #[arg(long, value_name = "FILE")]
     pub shader: Option<std::path::PathBuf>,
@@ -65,6 +69,30 @@ pub struct CheckArgs {
     /// Narrow argument domains to what your renderer guarantees: alpha=0.002..1,f0=0.02..1.
     #[arg(long, value_name = "ARG=LO..HI", value_delimiter = ',')]
     pub domain: Vec<String>,
+}
+
+/// What runs the WGSL twins.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// The GPU adapter, through wgpu.
+    Gpu,
+    /// The naga IR evaluator in its exact model (`refshade::eval::Exact`).
+    Exact,
+}
+
+impl Model {
+    const NAMES: &'static [&'static str] = &["gpu", "exact"];
+}
+
+fn model(word: &str) -> Result<Model, String> {
+    match word {
+        "gpu" => Ok(Model::Gpu),
+        "exact" => Ok(Model::Exact),
+        _ => Err(format!(
+            "expected one of {}, got '{word}'",
+            Model::NAMES.join(", ")
+        )),
+    }
 }
 
 fn hostile_policy(word: &str) -> Result<HostilePolicy, String> {
@@ -121,6 +149,14 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         catalogue::find(name)?;
     }
     args.plan(false)?;
+    if args.model == Model::Exact {
+        if args.require_gpu || args.backend.is_some() {
+            return Err(CliError::Usage(
+                "--model exact runs no GPU: --require-gpu and --backend do not apply".into(),
+            ));
+        }
+        return run_model(args);
+    }
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
         Err(e) if args.require_gpu => return Err(CliError::NoAdapter(e.to_string())),
@@ -151,16 +187,79 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     if args.json {
         println!(
             "{}",
-            to_json(device.as_ref(), args.seed, &reports, &errors, elapsed)
+            to_json(
+                Header::of(device.as_ref()),
+                args.seed,
+                &reports,
+                &errors,
+                elapsed
+            )
         );
     } else {
-        print_table(device.as_ref(), args.seed, &reports, &errors, elapsed);
+        print_table(
+            Header::of(device.as_ref()),
+            args.seed,
+            &reports,
+            &errors,
+            elapsed,
+        );
     }
     Ok(if pass {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// `check --model exact`: every selected entry through the naga IR evaluator.
+fn run_model(args: &CheckArgs) -> Result<ExitCode, CliError> {
+    let started = Instant::now();
+    let mut reports = Vec::new();
+    let mut errors = Vec::new();
+    for entry in CATALOGUE
+        .iter()
+        .filter(|e| args.only.is_empty() || args.only.iter().any(|n| n == e.name))
+    {
+        let plan = args.plan(false)?;
+        match refshade::eval::check::check_entry::<refshade::eval::Exact>(
+            entry,
+            &plan,
+            refshade::limits::EVAL_LOOP_BUDGET,
+        ) {
+            Ok(r) => reports.push(r),
+            Err(e) => errors.push((entry.name, e.to_string())),
+        }
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    let pass = errors.is_empty() && reports.iter().all(|r| r.pass);
+    let header = Header::Model("exact");
+    if args.json {
+        println!("{}", to_json(header, args.seed, &reports, &errors, elapsed));
+    } else {
+        print_table(header, args.seed, &reports, &errors, elapsed);
+    }
+    Ok(if pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// What ran the twins, for the report's header.
+#[derive(Clone, Copy)]
+enum Header<'g> {
+    /// A GPU adapter.
+    Adapter(&'g Gpu),
+    /// No adapter: the CPU column alone.
+    None,
+    /// A number model of the naga IR evaluator.
+    Model(&'static str),
+}
+
+impl<'g> Header<'g> {
+    fn of(device: Option<&'g Gpu>) -> Header<'g> {
+        device.map_or(Header::None, Header::Adapter)
+    }
 }
 
 /// One path's errors as JSON.
@@ -214,12 +313,20 @@ fn adapter_defects(g: &Gpu) -> impl Iterator<Item = &'static catalogue::KnownDef
 }
 
 fn to_json(
-    device: Option<&Gpu>,
+    header: Header<'_>,
     seed: u64,
     reports: &[FunctionReport],
     errors: &[(&str, String)],
     elapsed: f64,
 ) -> Value {
+    let device = match header {
+        Header::Adapter(g) => Some(g),
+        _ => None,
+    };
+    let model = match header {
+        Header::Model(m) => m,
+        _ => "gpu",
+    };
     let adapter = device.map(|g| {
         let a = g.adapter();
         let defects: Vec<Value> = adapter_defects(g)
@@ -235,18 +342,21 @@ fn to_json(
             .iter()
             .map(|(name, e)| json!({"name": name, "pass": false, "error": e})),
     );
-    json!({"adapter": adapter, "seed": seed, "seconds": elapsed, "functions": functions})
+    json!({"model": model, "adapter": adapter, "seed": seed, "seconds": elapsed, "functions": functions})
 }
 
 fn print_table(
-    device: Option<&Gpu>,
+    header: Header<'_>,
     seed: u64,
     reports: &[FunctionReport],
     errors: &[(&str, String)],
     elapsed: f64,
 ) {
-    match device {
-        Some(g) => {
+    match header {
+        Header::Model(m) => println!(
+            "model: {m} (the naga IR evaluator, no GPU: the gpu columns are the model's; the hostile table and the literal and fragment paths are not run)"
+        ),
+        Header::Adapter(g) => {
             let a = g.adapter();
             println!("adapter: {} ({}, {})", a.name, a.backend, a.driver);
             for d in adapter_defects(g) {
@@ -258,7 +368,7 @@ fn print_table(
                 println!("known defect of this adapter: {} ({rows}; see `refshade check --json`)", d.name);
             }
         }
-        None => println!("adapter: none (CPU f32 column only; `apt-get install mesa-vulkan-drivers` provides lavapipe)"),
+        Header::None => println!("adapter: none (CPU f32 column only; `apt-get install mesa-vulkan-drivers` provides lavapipe)"),
     }
     println!("seed: {seed}");
     println!(

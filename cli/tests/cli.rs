@@ -1034,3 +1034,50 @@ fn assert_quick_usage_error(args: &[&str], expected: &str) {
     );
     assert!(start.elapsed().as_secs_f64() < 1.0, "{args:?}");
 }
+
+/// `check --model exact` runs the twins on the naga IR evaluator: no adapter is asked for
+/// (none is found with every Vulkan driver and EGL hidden), and the verdicts come from it.
+#[test]
+fn check_in_the_exact_model_needs_no_gpu() {
+    let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+        .args([
+            "check",
+            "--model",
+            "exact",
+            "--only",
+            "d_ggx,aces_hill,linear_to_srgb",
+            "--count",
+            "2000",
+            "--json",
+        ])
+        .env("VK_DRIVER_FILES", "/nonexistent")
+        .env("VK_ICD_FILENAMES", "/nonexistent")
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent")
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["model"], "exact");
+    assert!(json["adapter"].is_null());
+    let functions = json["functions"].as_array().unwrap();
+    assert_eq!(functions.len(), 3);
+    for f in functions {
+        assert_eq!(f["pass"], true, "{f}");
+        assert!(f["gpu"]["count"].as_u64().unwrap() > 1_000, "{f}");
+    }
+    // d_ggx's twin is the Rust body's operations in the same order: the same bits.
+    assert_eq!(functions[0]["gpu"]["bit_identical"], 1.0);
+    assert_quick_usage_error(
+        &["check", "--model", "exact", "--backend", "gl"],
+        "--model exact runs no GPU",
+    );
+    assert_quick_usage_error(
+        &["check", "--model", "interval"],
+        "expected one of gpu, exact",
+    );
+}

@@ -21,7 +21,7 @@ pub mod rows;
 mod run;
 
 pub use number::{Exact, Float};
-pub use run::Evaluator;
+pub use run::{Evaluator, MAX_CALL_DEPTH};
 
 /// A value of the evaluated program: `f32`s in the model `F`, integers and booleans exactly.
 #[derive(Clone, Debug, PartialEq)]
@@ -106,7 +106,7 @@ pub enum EvalError {
         /// The budget.
         budget: u64,
     },
-    /// Calls nested deeper than [`run::MAX_CALL_DEPTH`].
+    /// Calls nested deeper than [`MAX_CALL_DEPTH`].
     CallDepth {
         /// The function whose call passed it.
         function: String,
