@@ -16,6 +16,8 @@ pub mod fresnel;
 pub mod gpu;
 pub mod ibl;
 pub mod inputs;
+#[cfg(any(feature = "gpu", feature = "eval"))]
+pub mod intake;
 pub mod iridescence;
 pub mod light;
 pub mod limits;

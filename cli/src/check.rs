@@ -110,6 +110,16 @@ impl CheckArgs {
         device::backends(self.backend.as_deref())
     }
 
+    /// Refuses `--require-gpu` and `--backend` beside a model that runs no GPU.
+    pub fn no_gpu_flags(&self) -> Result<(), CliError> {
+        if self.require_gpu || self.backend.is_some() {
+            return Err(CliError::Usage(
+                "--model exact runs no GPU: --require-gpu and --backend do not apply".into(),
+            ));
+        }
+        Ok(())
+    }
+
     /// The plan of `--count`, `--seed` and `--hostile`.
     pub fn plan(&self, fragment: bool) -> Result<Plan, CliError> {
         if self.count == 0 || self.count > MAX_CHECK_COUNT {
@@ -150,11 +160,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     }
     args.plan(false)?;
     if args.model == Model::Exact {
-        if args.require_gpu || args.backend.is_some() {
-            return Err(CliError::Usage(
-                "--model exact runs no GPU: --require-gpu and --backend do not apply".into(),
-            ));
-        }
+        args.no_gpu_flags()?;
         return run_model(args);
     }
     let device = match Gpu::new(backends) {

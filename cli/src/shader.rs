@@ -6,11 +6,9 @@ use std::process::ExitCode;
 use crate::check::CheckArgs;
 use crate::CliError;
 
-#[cfg(feature = "gpu")]
 use refshade::limits::MAX_SHADER_BYTES;
 
 /// `--tolerance ULP[,ABS]`.
-#[cfg(feature = "gpu")]
 fn tolerance(word: &str) -> Result<refshade::catalogue::Tolerance, CliError> {
     let bad = || {
         CliError::Usage(format!(
@@ -37,7 +35,6 @@ fn tolerance(word: &str) -> Result<refshade::catalogue::Tolerance, CliError> {
 }
 
 /// `--domain ARG=LO..HI`.
-#[cfg(feature = "gpu")]
 fn narrowing(word: &str) -> Result<(String, f64, f64), CliError> {
     let bad = || {
         CliError::Usage(format!(
@@ -52,7 +49,6 @@ fn narrowing(word: &str) -> Result<(String, f64, f64), CliError> {
 }
 
 /// The text of a shader file: a regular file of at most 16 MiB.
-#[cfg(feature = "gpu")]
 pub fn read_shader(path: &std::path::Path) -> Result<String, CliError> {
     use std::io::Read;
     let shown = path.display();
@@ -74,17 +70,10 @@ pub fn read_shader(path: &std::path::Path) -> Result<String, CliError> {
     Ok(source)
 }
 
-#[cfg(not(feature = "gpu"))]
-pub fn run(_: &CheckArgs) -> Result<ExitCode, CliError> {
-    Err(CliError::NoAdapter(
-        "--shader needs a GPU: this refshade was built without its `gpu` feature".into(),
-    ))
-}
-
-#[cfg(feature = "gpu")]
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
+    use naga::ShaderStage;
     use refshade::catalogue;
-    use refshade::gpu::{Custom, Gpu, Language, ShaderStage};
+    use refshade::intake::{Custom, Language};
     let (Some(path), Some(term)) = (&args.shader, &args.against) else {
         return Err(CliError::Usage(
             "--shader FILE and --against TERM go together (TERM: a name of `refshade list`)".into(),
@@ -134,11 +123,20 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     let custom = against
         .build()
         .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
-    let gpu = Gpu::new(backends).map_err(|e| CliError::NoAdapter(e.to_string()))?;
     let started = std::time::Instant::now();
-    let report = gpu
-        .check_custom(&custom, &plan)
-        .map_err(|e| CliError::Gpu(e.to_string()))?;
+    let (report, ran) = match args.model {
+        crate::check::Model::Exact => {
+            args.no_gpu_flags()?;
+            let report = refshade::eval::check::check_custom::<refshade::eval::Exact>(
+                &custom,
+                &plan,
+                refshade::limits::EVAL_LOOP_BUDGET,
+            )
+            .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+            (report, Ran::Model("exact"))
+        }
+        crate::check::Model::Gpu => on_gpu(&custom, &plan, backends)?,
+    };
     let elapsed = started.elapsed().as_secs_f64();
     let call = args.call.clone().unwrap_or_else(|| {
         let names: Vec<&str> = entry.args.iter().map(|a| a.name).collect();
@@ -150,16 +148,24 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     });
     if args.json {
         let mut v = crate::check::report_json(&report);
-        let a = gpu.adapter();
-        v["adapter"] =
-            serde_json::json!({"name": a.name, "backend": a.backend, "driver": a.driver});
+        match &ran {
+            Ran::Adapter(a) => {
+                v["adapter"] =
+                    serde_json::json!({"name": a.name, "backend": a.backend, "driver": a.driver});
+                v["model"] = serde_json::json!("gpu");
+            }
+            Ran::Model(m) => {
+                v["adapter"] = serde_json::Value::Null;
+                v["model"] = serde_json::json!(m);
+            }
+        }
         v["shader"] = serde_json::json!(shown);
         v["call"] = serde_json::json!(call);
         v["seed"] = serde_json::json!(args.seed);
         v["seconds"] = serde_json::json!(elapsed);
         println!("{v}");
     } else {
-        print_verdicts(&gpu, &shown, &call, args.seed, &report, elapsed);
+        print_verdicts(&ran, &shown, &call, args.seed, &report, elapsed);
     }
     Ok(if report.pass {
         ExitCode::SUCCESS
@@ -169,7 +175,6 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
 }
 
 /// An error in ULPs, in a column: fixed below a million, then in exponent form.
-#[cfg(feature = "gpu")]
 fn ulps(x: f64) -> String {
     if x < 1e6 {
         format!("{x:.2}")
@@ -178,9 +183,43 @@ fn ulps(x: f64) -> String {
     }
 }
 
+/// What ran the user's function.
+enum Ran {
+    /// A GPU adapter.
+    #[cfg_attr(not(feature = "gpu"), allow(dead_code))]
+    Adapter(refshade::report::AdapterReport),
+    /// A number model of the naga IR evaluator.
+    Model(&'static str),
+}
+
+/// The check of `custom` on the GPU adapter of `backends`.
 #[cfg(feature = "gpu")]
+fn on_gpu(
+    custom: &refshade::intake::Custom<'_>,
+    plan: &refshade::inputs::Plan,
+    backends: Option<crate::device::Backends>,
+) -> Result<(refshade::report::FunctionReport, Ran), CliError> {
+    let gpu = refshade::gpu::Gpu::new(backends).map_err(|e| CliError::NoAdapter(e.to_string()))?;
+    let report = gpu
+        .check_custom(custom, plan)
+        .map_err(|e| CliError::Gpu(e.to_string()))?;
+    Ok((report, Ran::Adapter(gpu.adapter().clone())))
+}
+
+#[cfg(not(feature = "gpu"))]
+fn on_gpu(
+    _: &refshade::intake::Custom<'_>,
+    _: &refshade::inputs::Plan,
+    _: Option<crate::device::Backends>,
+) -> Result<(refshade::report::FunctionReport, Ran), CliError> {
+    Err(CliError::NoAdapter(
+        "--shader needs a GPU or --model exact: this refshade was built without its `gpu` feature"
+            .into(),
+    ))
+}
+
 fn print_verdicts(
-    gpu: &refshade::gpu::Gpu,
+    ran: &Ran,
     shown: &str,
     call: &str,
     seed: u64,
@@ -188,8 +227,12 @@ fn print_verdicts(
     elapsed: f64,
 ) {
     use refshade::report::{ErrorReport, Verdict};
-    let a = gpu.adapter();
-    println!("adapter: {} ({}, {})", a.name, a.backend, a.driver);
+    match ran {
+        Ran::Adapter(a) => println!("adapter: {} ({}, {})", a.name, a.backend, a.driver),
+        Ran::Model(m) => println!(
+            "model: {m} (the naga IR evaluator, no GPU; the hostile table and the literal and fragment paths are not run)"
+        ),
+    }
     println!("shader: {shown}, checked against {} as {call}", r.name);
     println!(
         "tolerance: {} ulp or {:e} absolute; seed: {seed}",

@@ -372,3 +372,56 @@ fn an_ill_conditioned_row_still_owes_a_finite_result() {
         .unwrap();
     assert!(first[1].as_f64().unwrap() > 1.0, "ξ.y past 1: {first:?}");
 }
+
+/// `check --shader --model exact` on the naga IR evaluator, with every Vulkan driver and EGL
+/// hidden, so that no adapter could be found: the same verdicts as on a GPU, from the model.
+#[test]
+fn users_wgsl_and_glsl_are_checked_in_the_exact_model_without_a_gpu() {
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+            .args(["check", "--model", "exact", "--json", "--count", "20000"])
+            .args(args)
+            .env("VK_DRIVER_FILES", "/nonexistent")
+            .env("VK_ICD_FILENAMES", "/nonexistent")
+            .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent")
+            .output()
+            .unwrap();
+        let json: serde_json::Value = serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+        assert_eq!(json["model"], "exact");
+        assert!(json["adapter"].is_null());
+        (json, out.status.code())
+    };
+    let ggx = |file: &str| {
+        run(&[
+            "--shader",
+            &shader(file),
+            "--against",
+            "d_ggx",
+            "--call",
+            "D_GGX(alpha, n_dot_h)",
+            "--domain",
+            "alpha=0.002..1",
+        ])
+    };
+    let (factored, code) = ggx("ggx_factored.wgsl");
+    assert_eq!(code, Some(0), "{factored}");
+    let (unfactored, code) = ggx("ggx_unfactored.wgsl");
+    assert_eq!(code, Some(1), "{unfactored}");
+    assert_eq!(failed(&unfactored)[0], "accuracy", "{unfactored}");
+    assert!(unfactored["gpu"]["max_ulp"].as_f64().unwrap() > 100.0);
+    // GLSL, translated by naga, through the same evaluator.
+    let glsl = [
+        "--shader",
+        &shader("smith_correlated.frag"),
+        "--against",
+        "v_smith_ggx_correlated",
+        "--call",
+        "V_GGX(n_dot_l, n_dot_v, alpha)",
+        "--domain",
+        "n_dot_v=0.001..1,n_dot_l=0.001..1",
+    ];
+    let (json, code) = run(&glsl);
+    assert_eq!(code, Some(0), "{json}");
+    assert!(json["gpu"]["max_ulp"].as_f64().unwrap() <= 6.0, "{json}");
+}

@@ -6,7 +6,7 @@
 
 use super::rows::{CompileError, Compiled};
 use super::{EvalError, Float};
-use crate::catalogue::{Entry, Shape};
+use crate::catalogue::{Arg, Entry, Shape, Tolerance};
 use crate::inputs::{stream_inputs, Batch, Plan};
 use crate::measure::evaluate;
 use crate::report::{check_chunk_rows, DefectRows, FunctionReport, Tally};
@@ -18,6 +18,13 @@ pub enum ModelError {
     Compile(CompileError),
     /// A row could not be evaluated.
     Eval(EvalError),
+    /// A user's reference returned another number of components than the result has.
+    ReferenceLength {
+        /// Components of the result.
+        expected: usize,
+        /// Components the reference returned.
+        got: usize,
+    },
 }
 
 impl core::fmt::Display for ModelError {
@@ -25,6 +32,10 @@ impl core::fmt::Display for ModelError {
         match self {
             ModelError::Compile(e) => write!(f, "{e}"),
             ModelError::Eval(e) => write!(f, "{e}"),
+            ModelError::ReferenceLength { expected, got } => write!(
+                f,
+                "the reference returned {got} value(s) for a row; the result has {expected}"
+            ),
         }
     }
 }
@@ -74,54 +85,125 @@ pub const PAST_THE_BUDGET: &str = "past-the-loop-budget";
 /// Checks `entry`'s WGSL twin in the model `F` over `plan`'s domain rows and edge cases
 /// (the hostile table is not run here), each call's loops under `budget` iterations: rows
 /// past it are left out of the verdicts and counted under [`PAST_THE_BUDGET`] in the
-/// report's `defects`.
+/// report's `defects`. The report's `cpu_f32` is the Rust body's.
 pub fn check_entry<F: Float>(
     entry: &Entry,
     plan: &Plan,
     budget: u64,
 ) -> Result<FunctionReport, ModelError> {
     let compiled = Compiled::entry(entry).map_err(ModelError::Compile)?;
-    let shapes: Vec<Shape> = entry.args.iter().map(|a| a.shape).collect();
-    let os = entry.output.len();
-    let tolerance = entry.gpu_bound();
-    let mut streamed = stream_inputs(entry.args, plan);
-    let chunk_rows = check_chunk_rows(entry.real_slots(), entry.uint_slots(), os);
-    let mut model = Tally::new(os, tolerance);
-    let mut edges = Tally::new(os, tolerance);
-    let mut cpu = Tally::new(os, entry.tolerance);
-    let mut left_out = 0;
-    let mut add = |tally: &mut Tally, first: usize, batch: &Batch| -> Result<(), ModelError> {
-        let (reference, cpu32) = evaluate(entry, batch);
-        let results =
-            run_parallel::<F>(&compiled, &shapes, batch, budget).map_err(ModelError::Eval)?;
-        let kept: Vec<usize> = (0..batch.len()).filter(|&i| results[i].is_some()).collect();
-        left_out += batch.len() - kept.len();
-        let values: Vec<f32> = results.into_iter().flatten().flatten().collect();
-        tally.add(batch, first, &kept, &values, &reference, Some(&cpu32));
-        let all: Vec<usize> = (0..batch.len()).collect();
-        cpu.add(batch, first, &all, &cpu32, &reference, None);
-        Ok(())
-    };
-    while let Some((first, chunk)) = streamed.domain.next_chunk(chunk_rows) {
-        add(&mut model, first, &chunk)?;
-    }
-    add(&mut edges, streamed.domain.len(), &streamed.edges)?;
-    let mut report = FunctionReport {
+    let measured = Measured {
         name: entry.name.to_string(),
-        count: model.count() + edges.count(),
-        tolerance,
-        gpu: Some(model.finish()),
-        edges: Some(edges.finish()),
-        cpu_f32: Some(cpu.finish()),
-        defects: (left_out > 0)
-            .then_some(DefectRows {
-                name: PAST_THE_BUDGET,
-                rows: left_out,
-            })
-            .into_iter()
-            .collect(),
-        ..FunctionReport::default()
+        args: entry.args,
+        components: entry.output.len(),
+        tolerance: entry.gpu_bound(),
+        cpu_tolerance: Some(entry.tolerance),
     };
-    report.settle();
-    Ok(report)
+    measured.run::<F>(&compiled, plan, budget, |batch| {
+        let (reference, cpu) = evaluate(entry, batch);
+        Ok((reference, Some(cpu)))
+    })
+}
+
+/// Checks a user's shader ([`crate::intake::Custom`]: WGSL, or GLSL naga translated) in the
+/// model `F`, as [`check_entry`] does, against its reference.
+pub fn check_custom<F: Float>(
+    custom: &crate::intake::Custom<'_>,
+    plan: &Plan,
+    budget: u64,
+) -> Result<FunctionReport, ModelError> {
+    let sig = &custom.signature;
+    let compiled = Compiled::wgsl(&custom.source, &sig.name).map_err(ModelError::Compile)?;
+    let measured = Measured {
+        name: custom.term.map_or_else(|| sig.name.clone(), str::to_string),
+        args: &sig.args,
+        components: sig.output.len(),
+        tolerance: custom.tolerance,
+        cpu_tolerance: None,
+    };
+    measured.run::<F>(&compiled, plan, budget, |batch| {
+        let mut reference = Vec::with_capacity(batch.len() * measured.components);
+        for i in 0..batch.len() {
+            let (r, u) = batch.row(i);
+            let v = (custom.reference)(r, u);
+            if v.len() != measured.components {
+                return Err(ModelError::ReferenceLength {
+                    expected: measured.components,
+                    got: v.len(),
+                });
+            }
+            reference.extend(v);
+        }
+        Ok((reference, None))
+    })
+}
+
+/// What a model check measures: a function's name, arguments, result size and bounds.
+struct Measured<'a> {
+    name: String,
+    args: &'a [Arg],
+    components: usize,
+    tolerance: Tolerance,
+    cpu_tolerance: Option<Tolerance>,
+}
+
+impl Measured<'_> {
+    /// The plan's rows through `compiled`, measured against `reference(batch)` (the `f64`
+    /// reference, and the CPU `f32` results where there are some).
+    fn run<F: Float>(
+        &self,
+        compiled: &Compiled,
+        plan: &Plan,
+        budget: u64,
+        reference: impl Fn(&Batch) -> Result<(Vec<f64>, Option<Vec<f32>>), ModelError>,
+    ) -> Result<FunctionReport, ModelError> {
+        let shapes: Vec<Shape> = self.args.iter().map(|a| a.shape).collect();
+        let os = self.components;
+        let mut streamed = stream_inputs(self.args, plan);
+        let chunk_rows = check_chunk_rows(
+            crate::catalogue::real_slots(self.args),
+            crate::catalogue::uint_slots(self.args),
+            os,
+        );
+        let mut model = Tally::new(os, self.tolerance);
+        let mut edges = Tally::new(os, self.tolerance);
+        let mut cpu = self.cpu_tolerance.map(|t| Tally::new(os, t));
+        let mut left_out = 0;
+        let mut add = |tally: &mut Tally, first: usize, batch: &Batch| -> Result<(), ModelError> {
+            let (reference, cpu32) = reference(batch)?;
+            let results =
+                run_parallel::<F>(compiled, &shapes, batch, budget).map_err(ModelError::Eval)?;
+            let kept: Vec<usize> = (0..batch.len()).filter(|&i| results[i].is_some()).collect();
+            left_out += batch.len() - kept.len();
+            let values: Vec<f32> = results.into_iter().flatten().flatten().collect();
+            tally.add(batch, first, &kept, &values, &reference, cpu32.as_deref());
+            if let (Some(cpu), Some(cpu32)) = (&mut cpu, &cpu32) {
+                let all: Vec<usize> = (0..batch.len()).collect();
+                cpu.add(batch, first, &all, cpu32, &reference, None);
+            }
+            Ok(())
+        };
+        while let Some((first, chunk)) = streamed.domain.next_chunk(chunk_rows) {
+            add(&mut model, first, &chunk)?;
+        }
+        add(&mut edges, streamed.domain.len(), &streamed.edges)?;
+        let mut report = FunctionReport {
+            name: self.name.clone(),
+            count: model.count() + edges.count(),
+            tolerance: self.tolerance,
+            gpu: Some(model.finish()),
+            edges: Some(edges.finish()),
+            cpu_f32: cpu.map(Tally::finish),
+            defects: (left_out > 0)
+                .then_some(DefectRows {
+                    name: PAST_THE_BUDGET,
+                    rows: left_out,
+                })
+                .into_iter()
+                .collect(),
+            ..FunctionReport::default()
+        };
+        report.settle();
+        Ok(report)
+    }
 }

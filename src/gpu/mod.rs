@@ -10,6 +10,7 @@
 use core::fmt;
 
 pub use crate::inputs::{plan_inputs, HostilePolicy, Plan, Planned};
+pub use crate::intake::{Against, Custom, Language, Reference, ShaderError, PROBE};
 pub use crate::report::{
     cpu_report, AdapterReport, DefectRows, ErrorReport, FunctionReport, HostileReport, Timing,
     Verdict,
@@ -19,24 +20,18 @@ pub use crate::wrapper::{
     HARNESS_PREFIX,
 };
 pub use bake::GpuBakeError;
-pub use custom::{Against, Custom, Reference, PROBE};
 /// naga's shader stages, for [`Language::Glsl`].
 pub use naga::ShaderStage;
-pub use shader_error::ShaderError;
-pub use source::Language;
 /// wgpu's set of backends, re-exported so that a caller can name one without depending on wgpu.
 pub use wgpu::Backends;
 
 mod bake;
 mod blend;
 mod check;
-mod custom;
 mod device;
 mod layout;
 mod render;
 mod run;
-mod shader_error;
-pub(crate) mod source;
 
 /// Rows per dispatch: 2¹⁸ rows are 4096 workgroups of 64, within every adapter's limits.
 pub const CHUNK_ROWS: usize = 1 << 18;

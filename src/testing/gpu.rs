@@ -16,11 +16,11 @@ use super::{
     ReciprocityReport, ValuesReport,
 };
 use crate::catalogue::{Arg, Domain, Shape};
-use crate::gpu::source::{
-    free_group, module_syntax, parse_wgsl, probe_failure, reserved, validate,
-};
 use crate::gpu::{Gpu, GpuError, ShaderError, PROBE};
 use crate::inputs::Batch;
+use crate::intake::source::{
+    free_group, module_syntax, parse_wgsl, probe_failure, reserved, validate,
+};
 use crate::report::Timing;
 use crate::wrapper::Signature;
 

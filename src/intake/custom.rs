@@ -32,7 +32,7 @@ pub struct Custom<'a> {
     /// The function's name, arguments (with domains), result type and harness group.
     pub signature: Signature,
     /// The reference: flattened reals and integers of one row in, exactly the result's
-    /// components out (the check fails with [`super::GpuError::ReferenceLength`] otherwise).
+    /// components out (a check fails with a reference-length error otherwise).
     pub reference: Box<Reference<'a>>,
     /// The bound on the GPU's error against the reference.
     pub tolerance: Tolerance,
