@@ -17,7 +17,12 @@ fn main() {
     let rows = 200_000;
     println!("| function | exact model, rows/s (one core) | Rust f32 body, rows/s | ratio |");
     println!("|---|---|---|---|");
-    for name in ["d_ggx", "brdf_metallic_roughness", "uncharted2", "srgb_to_linear"] {
+    for name in [
+        "d_ggx",
+        "brdf_metallic_roughness",
+        "uncharted2",
+        "srgb_to_linear",
+    ] {
         let entry = find(name).unwrap();
         let compiled = Compiled::entry(entry).unwrap();
         let shapes: Vec<Shape> = entry.args.iter().map(|a| a.shape).collect();
@@ -35,6 +40,9 @@ fn main() {
             black_box(entry.eval_slices::<f32>(&reals, u).unwrap());
         }
         let body = rows as f64 / start.elapsed().as_secs_f64();
-        println!("| `{name}` | {model:.3e} | {body:.3e} | {:.0} |", body / model);
+        println!(
+            "| `{name}` | {model:.3e} | {body:.3e} | {:.0} |",
+            body / model
+        );
     }
 }

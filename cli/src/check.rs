@@ -7,7 +7,7 @@ use std::time::Instant;
 use crate::device::{self, Gpu};
 use crate::CliError;
 use clap::Args;
-use refshade::catalogue::{self, CATALOGUE};
+use refshade::catalogue::{self, Entry, CATALOGUE};
 use refshade::inputs::{HostilePolicy, Plan};
 use refshade::report::{cpu_check, ErrorReport, FunctionReport};
 use serde_json::{json, Value};
@@ -171,54 +171,35 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
             None
         }
     };
-    let started = Instant::now();
-    let mut reports = Vec::new();
-    let mut errors = Vec::new();
-    for entry in CATALOGUE
-        .iter()
-        .filter(|e| args.only.is_empty() || args.only.iter().any(|n| n == e.name))
-    {
+    check_all(args, Header::of(device.as_ref()), |entry| {
         let plan = args.plan(args.fragment_all || FRAGMENT_DEFAULT.contains(&entry.name))?;
-        let report = match &device {
-            Some(g) => g.check_entry(entry, &plan),
+        Ok(match &device {
+            Some(g) => g.check_entry(entry, &plan).map_err(|e| e.to_string()),
             None => Ok(cpu_check(entry, &plan)),
-        };
-        match report {
-            Ok(r) => reports.push(r),
-            Err(e) => errors.push((entry.name, e.to_string())),
-        }
-    }
-    let elapsed = started.elapsed().as_secs_f64();
-    let pass = errors.is_empty() && reports.iter().all(|r| r.pass);
-    if args.json {
-        println!(
-            "{}",
-            to_json(
-                Header::of(device.as_ref()),
-                args.seed,
-                &reports,
-                &errors,
-                elapsed
-            )
-        );
-    } else {
-        print_table(
-            Header::of(device.as_ref()),
-            args.seed,
-            &reports,
-            &errors,
-            elapsed,
-        );
-    }
-    Ok(if pass {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
+        })
     })
 }
 
 /// `check --model exact`: every selected entry through the naga IR evaluator.
 fn run_model(args: &CheckArgs) -> Result<ExitCode, CliError> {
+    check_all(args, Header::Model("exact"), |entry| {
+        let plan = args.plan(false)?;
+        Ok(refshade::eval::check::check_entry::<refshade::eval::Exact>(
+            entry,
+            &plan,
+            refshade::limits::EVAL_LOOP_BUDGET,
+        )
+        .map_err(|e| e.to_string()))
+    })
+}
+
+/// Every entry `--only` selects through `check`, the table or JSON printed under `header`:
+/// exit 0 when every verdict that counts passes, 1 otherwise.
+fn check_all(
+    args: &CheckArgs,
+    header: Header<'_>,
+    check: impl Fn(&Entry) -> Result<Result<FunctionReport, String>, CliError>,
+) -> Result<ExitCode, CliError> {
     let started = Instant::now();
     let mut reports = Vec::new();
     let mut errors = Vec::new();
@@ -226,19 +207,13 @@ fn run_model(args: &CheckArgs) -> Result<ExitCode, CliError> {
         .iter()
         .filter(|e| args.only.is_empty() || args.only.iter().any(|n| n == e.name))
     {
-        let plan = args.plan(false)?;
-        match refshade::eval::check::check_entry::<refshade::eval::Exact>(
-            entry,
-            &plan,
-            refshade::limits::EVAL_LOOP_BUDGET,
-        ) {
+        match check(entry)? {
             Ok(r) => reports.push(r),
-            Err(e) => errors.push((entry.name, e.to_string())),
+            Err(e) => errors.push((entry.name, e)),
         }
     }
     let elapsed = started.elapsed().as_secs_f64();
     let pass = errors.is_empty() && reports.iter().all(|r| r.pass);
-    let header = Header::Model("exact");
     if args.json {
         println!("{}", to_json(header, args.seed, &reports, &errors, elapsed));
     } else {

@@ -19,6 +19,7 @@ pub mod check;
 pub mod number;
 pub mod rows;
 mod run;
+mod values;
 
 pub use number::{Exact, Float};
 pub use run::{Evaluator, MAX_CALL_DEPTH};
