@@ -10,13 +10,20 @@ use refshade::inputs::{HostilePolicy, Plan};
 
 #[test]
 fn every_catalogue_function_runs_in_the_exact_model_within_its_gpu_bound() {
-    let plan = Plan {
-        count: 2_000,
-        hostile: HostilePolicy::Skip,
-        ..Plan::default()
-    };
     let mut failed = Vec::new();
     for entry in CATALOGUE {
+        // The hostile tables of the two samplers take 9 and 5 s more in a debug build;
+        // `refshade check --model exact --hostile fail` runs them (docs/parity.md).
+        let sampler = ["dfg", "sheen_albedo"].contains(&entry.name);
+        let plan = Plan {
+            count: 2_000,
+            hostile: if sampler {
+                HostilePolicy::Skip
+            } else {
+                HostilePolicy::Fail
+            },
+            ..Plan::default()
+        };
         let start = std::time::Instant::now();
         // A budget of 2,000 iterations runs every domain row (16 samples at most) and the
         // edges to 1,024 samples; the 4,096- and 100,000-sample edges are left out by name.

@@ -335,7 +335,7 @@ fn print_table(
 ) {
     match header {
         Header::Model(m) => println!(
-            "model: {m} (the naga IR evaluator, no GPU: the gpu columns are the model's; the hostile table and the literal and fragment paths are not run)"
+            "model: {m} (the naga IR evaluator, no GPU: the gpu columns are the model's; the literal and fragment paths are not run)"
         ),
         Header::Adapter(g) => {
             let a = g.adapter();

@@ -230,7 +230,7 @@ fn print_verdicts(
     match ran {
         Ran::Adapter(a) => println!("adapter: {} ({}, {})", a.name, a.backend, a.driver),
         Ran::Model(m) => println!(
-            "model: {m} (the naga IR evaluator, no GPU; the hostile table and the literal and fragment paths are not run)"
+            "model: {m} (the naga IR evaluator, no GPU; the literal and fragment paths are not run)"
         ),
     }
     println!("shader: {shown}, checked against {} as {call}", r.name);

@@ -424,4 +424,17 @@ fn users_wgsl_and_glsl_are_checked_in_the_exact_model_without_a_gpu() {
     let (json, code) = run(&glsl);
     assert_eq!(code, Some(0), "{json}");
     assert!(json["gpu"]["max_ulp"].as_f64().unwrap() <= 6.0, "{json}");
+    // The hostile table in the model: an unclamped pow Schlick fails it, and only it.
+    let (json, code) = run(&[
+        "--shader",
+        &shader("schlick_pow.wgsl"),
+        "--against",
+        "fresnel_schlick",
+        "--function",
+        "F_Schlick",
+        "--hostile",
+        "fail",
+    ]);
+    assert_eq!(failed(&json), ["hostile"], "{json}");
+    assert_eq!(code, Some(1));
 }

@@ -1,15 +1,16 @@
 //! A catalogue entry's WGSL twin checked in a number model, without a GPU: the same rows as
 //! `refshade check` (the plan's domain rows, streamed, and the edge cases), each evaluated by
 //! the naga IR evaluator and measured against the `f64` reference with the entry's GPU bound.
-//! The report's `gpu` and `edges` columns are the model's; `cpu_f32` is the Rust `f32` body,
-//! and `bit_identical` says on how many rows the model's result has the Rust body's bits.
+//! The report's `gpu`, `edges` and `hostile` columns are the model's; `cpu_f32` is the Rust
+//! `f32` body, and `bit_identical` says on how many rows the model's result has the Rust
+//! body's bits.
 
 use super::rows::{CompileError, Compiled};
 use super::{EvalError, Float};
 use crate::catalogue::{Arg, Entry, Shape, Tolerance};
-use crate::inputs::{stream_inputs, Batch, Plan};
+use crate::inputs::{owed, stream_inputs, Batch, HostilePolicy, Owed, Plan};
 use crate::measure::evaluate;
-use crate::report::{check_chunk_rows, DefectRows, FunctionReport, Tally};
+use crate::report::{check_chunk_rows, DefectRows, FunctionReport, HostileReport, Tally};
 
 /// Why a model check did not run.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -82,8 +83,8 @@ fn run_parallel<F: Float>(
 /// The name under which rows past the loop budget are left out of a model check's verdicts.
 pub const PAST_THE_BUDGET: &str = "past-the-loop-budget";
 
-/// Checks `entry`'s WGSL twin in the model `F` over `plan`'s domain rows and edge cases
-/// (the hostile table is not run here), each call's loops under `budget` iterations: rows
+/// Checks `entry`'s WGSL twin in the model `F` over `plan`'s domain rows, edge cases and
+/// hostile table (as `plan.hostile` says), each call's loops under `budget` iterations: rows
 /// past it are left out of the verdicts and counted under [`PAST_THE_BUDGET`] in the
 /// report's `defects`. The report's `cpu_f32` is the Rust body's.
 pub fn check_entry<F: Float>(
@@ -187,6 +188,15 @@ impl Measured<'_> {
             add(&mut model, first, &chunk)?;
         }
         add(&mut edges, streamed.domain.len(), &streamed.edges)?;
+        let hostile = if plan.hostile == HostilePolicy::Skip {
+            None
+        } else {
+            let batch = &streamed.hostile;
+            let (reference, _) = reference(batch)?;
+            let results =
+                run_parallel::<F>(compiled, &shapes, batch, budget).map_err(ModelError::Eval)?;
+            Some(self.hostile(batch, &results, &reference, plan.hostile, &mut left_out))
+        };
         let mut report = FunctionReport {
             name: self.name.clone(),
             count: model.count() + edges.count(),
@@ -194,6 +204,7 @@ impl Measured<'_> {
             gpu: Some(model.finish()),
             edges: Some(edges.finish()),
             cpu_f32: cpu.map(Tally::finish),
+            hostile,
             defects: (left_out > 0)
                 .then_some(DefectRows {
                     name: PAST_THE_BUDGET,
@@ -205,5 +216,50 @@ impl Measured<'_> {
         };
         report.settle();
         Ok(report)
+    }
+
+    /// The hostile table's verdict, as the GPU check gives it: rows with a non-finite input
+    /// are owed nothing, ill-conditioned rows a finite result, the others the tolerance.
+    fn hostile(
+        &self,
+        batch: &Batch,
+        results: &[Option<Vec<f32>>],
+        reference: &[f64],
+        policy: HostilePolicy,
+        left_out: &mut usize,
+    ) -> HostileReport {
+        let os = self.components;
+        let mut values = vec![f32::NAN; batch.len() * os];
+        let (mut finite, mut ill, mut exempt) = (Vec::new(), Vec::new(), 0);
+        for i in 0..batch.len() {
+            let Some(v) = &results[i] else {
+                *left_out += 1;
+                continue;
+            };
+            values[i * os..(i + 1) * os].copy_from_slice(v);
+            match owed(self.args, batch.row(i).0) {
+                Owed::Nothing => exempt += 1,
+                Owed::Finite => ill.push(i),
+                Owed::Tolerance => finite.push(i),
+            }
+        }
+        let pick = |rows: &[usize]| -> Vec<f32> {
+            rows.iter()
+                .flat_map(|&i| values[i * os..(i + 1) * os].iter().copied())
+                .collect()
+        };
+        let mut ill_tally = Tally::new(os, Tolerance::new(f64::INFINITY, f64::INFINITY));
+        ill_tally.add(batch, 0, &ill, &pick(&ill), reference, None);
+        let ill_report = ill_tally.finish();
+        let mut errors = Tally::new(os, self.tolerance);
+        errors.add(batch, 0, &finite, &pick(&finite), reference, None);
+        HostileReport {
+            errors: errors.finish(),
+            exempt,
+            exempt_ill_conditioned: ill.len(),
+            ill_conditioned_nonfinite: ill_report.nonfinite,
+            ill_conditioned_nonfinite_input: ill_report.nonfinite_input,
+            counts: policy == HostilePolicy::Fail,
+        }
     }
 }
