@@ -155,6 +155,21 @@ limits! {
     /// sample, one a block of 256) four times over.
     pub const EVAL_LOOP_BUDGET: u64 = 1 << 26;
     bounds "loop iterations of one evaluated call";
+
+    /// In the `conformant` model a comparison of overlapping intervals goes both ways, and
+    /// the call is run once for each way its comparisons can go: 256 paths is eight
+    /// undecided comparisons on one row, past which the row is reported as possibly
+    /// anything rather than run for ever.
+    pub const CONFORMANT_PATHS: usize = 256;
+    bounds "paths of one row in the conformant model";
+
+    /// A row in the `conformant` model runs its paths' loops under this many iterations
+    /// together: an interval operation costs several exact ones and each path reruns the
+    /// call, so the samplers' largest edges (10^5 samples) would take minutes a row; 2^16
+    /// runs their domain rows (16 samples) and edges to 4,096 samples, and the rows past it
+    /// are counted and left out of the classes.
+    pub const CONFORMANT_LOOP_BUDGET: u64 = 1 << 16;
+    bounds "loop iterations of one row in the conformant model";
 }
 
 #[cfg(test)]

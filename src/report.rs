@@ -269,6 +269,9 @@ pub enum Verdict {
     Hostile,
     /// The CPU `f32` evaluation (a catalogue entry without an adapter).
     CpuF32,
+    /// Every row's conformant interval (whatever a conformant implementation may return)
+    /// within the tolerance, in the `conformant` model.
+    Conformant,
 }
 
 impl Verdict {
@@ -283,8 +286,39 @@ impl Verdict {
             Verdict::Fragment => "fragment",
             Verdict::Hostile => "hostile",
             Verdict::CpuF32 => "cpu_f32",
+            Verdict::Conformant => "conformant",
         }
     }
+}
+
+/// What the `conformant` model says of a function over the domain rows and edges: each
+/// row's interval (what any conformant implementation may return) against the tolerance.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ConformantReport {
+    /// Each row's value farthest from the reference in its interval, against the tolerance
+    /// (a row that may be anything counts as non-finite): `max_ulp` is the widest reach of a
+    /// conformant implementation over the rows, the bound this function could be derived.
+    pub errors: ErrorReport,
+    /// Rows whose whole interval is within the tolerance: they pass on every conformant GPU.
+    pub every: usize,
+    /// Rows whose exact result passes but whose interval crosses the tolerance: some
+    /// conformant GPU may fail them.
+    pub may_fail: usize,
+    /// Rows whose exact result is already out of the tolerance: they fail on an ideal `f32`
+    /// machine.
+    pub fails: usize,
+    /// Rows whose exact result lies outside its conformant interval: a fault of the
+    /// evaluator, never expected.
+    pub exact_outside: usize,
+    /// Rows whose paths ran past [`crate::limits::CONFORMANT_LOOP_BUDGET`], left out of the
+    /// classes.
+    pub past_budget: usize,
+    /// The worst row's interval, each component's lowest and highest value.
+    pub worst_bounds: Vec<(f32, f32)>,
+    /// The operation whose allowance decides the worst row (or that made it anything).
+    pub worst_blame: Option<String>,
+    /// The operations deciding the rows that may fail, with their rows, most first.
+    pub blamed: Vec<(String, usize)>,
 }
 
 /// The hostile table against the reference.
@@ -347,6 +381,8 @@ pub struct FunctionReport {
     pub hostile: Option<HostileReport>,
     /// Rows left out because of a known defect of this adapter.
     pub defects: Vec<DefectRows>,
+    /// The `conformant` model's intervals over the domain and edges, where it was run.
+    pub conformant: Option<ConformantReport>,
     /// GPU and reference time.
     pub timing: Timing,
 }
@@ -373,6 +409,9 @@ impl FunctionReport {
             if let Some(p) = path {
                 v.push((kind, p.pass(), true));
             }
+        }
+        if let Some(c) = &self.conformant {
+            v.push((Verdict::Conformant, c.may_fail == 0 && c.fails == 0, true));
         }
         if let Some(h) = &self.hostile {
             let pass = h.errors.pass() && h.ill_conditioned_nonfinite == 0;

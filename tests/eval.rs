@@ -3,7 +3,7 @@
 //! of the `f64` reference, with the Rust `f32` body's bits on most rows.
 
 use refshade::catalogue::CATALOGUE;
-use refshade::eval::check::{check_entry, PAST_THE_BUDGET};
+use refshade::eval::check::{check_entry, Model, PAST_THE_BUDGET};
 use refshade::eval::rows::Compiled;
 use refshade::eval::{EvalError, Evaluator, Exact, Value};
 use refshade::inputs::{HostilePolicy, Plan};
@@ -27,7 +27,7 @@ fn every_catalogue_function_runs_in_the_exact_model_within_its_gpu_bound() {
         let start = std::time::Instant::now();
         // A budget of 2,000 iterations runs every domain row (16 samples at most) and the
         // edges to 1,024 samples; the 4,096- and 100,000-sample edges are left out by name.
-        let report = check_entry::<Exact>(entry, &plan, 2_000)
+        let report = check_entry(entry, &plan, 2_000, Model::Exact)
             .unwrap_or_else(|e| panic!("{}: {e}", entry.name));
         for d in &report.defects {
             assert!(
@@ -156,4 +156,39 @@ fn count(n: u32) -> f32 {
     // A module can be compiled from text for a catalogue-shaped call.
     let c = Compiled::wgsl("fn twice(x: f32) -> f32 { return 2.0 * x; }", "twice").unwrap();
     assert_eq!(c.module().functions.len(), 1);
+}
+
+#[test]
+fn every_catalogue_function_runs_in_the_conformant_model_around_its_exact_result() {
+    use refshade::eval::Conformant;
+    let plan = Plan {
+        count: 300,
+        hostile: HostilePolicy::Skip,
+        ..Plan::default()
+    };
+    let mut outside = Vec::new();
+    for entry in CATALOGUE {
+        let report = check_entry(entry, &plan, 2_000, Model::Conformant)
+            .unwrap_or_else(|e| panic!("{}: {e}", entry.name));
+        let c = report.conformant.as_ref().unwrap();
+        // Every row the exact model measured is classed, or past the model's own budget.
+        assert_eq!(
+            c.every + c.may_fail + c.fails + c.past_budget,
+            report.count,
+            "{}",
+            entry.name
+        );
+        // The exact model's correctly rounded f32 is one of the values a conformant
+        // implementation may return: an exact result outside its interval is a fault.
+        if c.exact_outside > 0 {
+            outside.push((entry.name, c.exact_outside));
+        }
+    }
+    assert!(outside.is_empty(), "{outside:?}");
+    // A point stays a point through exact operations.
+    let x = Conformant::new(0.5, 0.5);
+    assert_eq!(
+        refshade::eval::Float::mul(x, x),
+        Conformant::new(0.25, 0.25)
+    );
 }

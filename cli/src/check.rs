@@ -9,7 +9,7 @@ use crate::CliError;
 use clap::Args;
 use refshade::catalogue::{self, Entry, CATALOGUE};
 use refshade::inputs::{HostilePolicy, Plan};
-use refshade::report::{cpu_check, ErrorReport, FunctionReport};
+use refshade::report::{cpu_check, ConformantReport, ErrorReport, FunctionReport};
 use serde_json::{json, Value};
 
 pub use refshade::limits::MAX_CHECK_COUNT;
@@ -43,8 +43,10 @@ pub struct CheckArgs {
     /// The hostile table: skip it, report its verdict without counting it, or fail on it.
     #[arg(long, default_value = "report", value_parser = hostile_policy)]
     pub hostile: HostilePolicy,
-    /// What evaluates the WGSL: `gpu` (the adapter, default) or `exact` (the naga IR
-    /// evaluator, every operation correctly rounded in f32; no GPU needed).
+    /// What evaluates the WGSL: `gpu` (the adapter, default), `exact` (the naga IR
+    /// evaluator, every operation correctly rounded in f32) or `conformant` (the evaluator
+    /// in interval arithmetic under WGSL's accuracy rules: what every conformant GPU may
+    /// return); the two models need no GPU.
     #[arg(long, default_value = "gpu", value_parser = model)]
     pub model: Model,
     /// Your shader to check instead of the catalogue: .wgsl, or GLSL (.glsl, .frag, .vert, .comp).
@@ -76,18 +78,20 @@ pub struct CheckArgs {
 pub enum Model {
     /// The GPU adapter, through wgpu.
     Gpu,
-    /// The naga IR evaluator in its exact model (`refshade::eval::Exact`).
-    Exact,
+    /// The naga IR evaluator in one of its number models.
+    Eval(refshade::eval::check::Model),
 }
 
 impl Model {
-    const NAMES: &'static [&'static str] = &["gpu", "exact"];
+    const NAMES: &'static [&'static str] = &["gpu", "exact", "conformant"];
 }
 
 fn model(word: &str) -> Result<Model, String> {
+    use refshade::eval::check::Model as M;
     match word {
         "gpu" => Ok(Model::Gpu),
-        "exact" => Ok(Model::Exact),
+        "exact" => Ok(Model::Eval(M::Exact)),
+        "conformant" => Ok(Model::Eval(M::Conformant)),
         _ => Err(format!(
             "expected one of {}, got '{word}'",
             Model::NAMES.join(", ")
@@ -111,11 +115,12 @@ impl CheckArgs {
     }
 
     /// Refuses `--require-gpu` and `--backend` beside a model that runs no GPU.
-    pub fn no_gpu_flags(&self) -> Result<(), CliError> {
+    pub fn no_gpu_flags(&self, model: refshade::eval::check::Model) -> Result<(), CliError> {
         if self.require_gpu || self.backend.is_some() {
-            return Err(CliError::Usage(
-                "--model exact runs no GPU: --require-gpu and --backend do not apply".into(),
-            ));
+            return Err(CliError::Usage(format!(
+                "--model {} runs no GPU: --require-gpu and --backend do not apply",
+                model.name()
+            )));
         }
         Ok(())
     }
@@ -159,9 +164,9 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         catalogue::find(name)?;
     }
     args.plan(false)?;
-    if args.model == Model::Exact {
-        args.no_gpu_flags()?;
-        return run_model(args);
+    if let Model::Eval(model) = args.model {
+        args.no_gpu_flags(model)?;
+        return run_model(args, model);
     }
     let device = match Gpu::new(backends) {
         Ok(g) => Some(g),
@@ -180,16 +185,82 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     })
 }
 
-/// `check --model exact`: every selected entry through the naga IR evaluator.
-fn run_model(args: &CheckArgs) -> Result<ExitCode, CliError> {
-    check_all(args, Header::Model("exact"), |entry| {
+/// `check --model exact|conformant`: every selected entry through the naga IR evaluator.
+fn run_model(args: &CheckArgs, model: refshade::eval::check::Model) -> Result<ExitCode, CliError> {
+    check_all(args, Header::Model(model.name()), |entry| {
         let plan = args.plan(false)?;
-        Ok(refshade::eval::check::check_entry::<refshade::eval::Exact>(
+        Ok(refshade::eval::check::check_entry(
             entry,
             &plan,
             refshade::limits::EVAL_LOOP_BUDGET,
+            model,
         )
         .map_err(|e| e.to_string()))
+    })
+}
+
+/// The `conformant` model's classes of rows in one line, and what decides the worst row.
+pub fn conformant_line(c: &ConformantReport) -> String {
+    let blamed: Vec<String> = c
+        .blamed
+        .iter()
+        .take(3)
+        .map(|(op, n)| format!("{op}: {n}"))
+        .collect();
+    let worst: Vec<String> = c
+        .worst_bounds
+        .iter()
+        .map(|(lo, hi)| format!("[{lo:e}, {hi:e}]"))
+        .collect();
+    let past = if c.past_budget > 0 {
+        format!(
+            "; {} rows past the model's loop budget left out",
+            c.past_budget
+        )
+    } else {
+        String::new()
+    };
+    format!(
+        "{} rows pass on every conformant GPU, {} may fail{}, {} fail with the exact result; widest {} ulp at {:?}, interval {} decided by {}{past}",
+        c.every,
+        c.may_fail,
+        if blamed.is_empty() {
+            String::new()
+        } else {
+            format!(" (decided by {})", blamed.join(", "))
+        },
+        c.fails,
+        if c.errors.nonfinite > 0 {
+            "unbounded".to_string()
+        } else {
+            format!("{:.2}", c.errors.max_ulp)
+        },
+        if c.errors.nonfinite > 0 {
+            &c.errors.nonfinite_input
+        } else {
+            &c.errors.worst_input
+        },
+        if worst.is_empty() {
+            "anything".to_string()
+        } else {
+            worst.join(" ")
+        },
+        c.worst_blame.as_deref().unwrap_or("correct rounding"),
+    )
+}
+
+/// The `conformant` model's report as JSON.
+pub fn conformant_json(c: &ConformantReport) -> Value {
+    json!({
+        "errors": error_json(&c.errors),
+        "every": c.every,
+        "may_fail": c.may_fail,
+        "fails": c.fails,
+        "exact_outside": c.exact_outside,
+        "past_budget": c.past_budget,
+        "worst_bounds": c.worst_bounds.iter().map(|(lo, hi)| json!([lo, hi])).collect::<Vec<_>>(),
+        "worst_blame": c.worst_blame,
+        "blamed": c.blamed.iter().map(|(op, n)| json!({"op": op, "rows": n})).collect::<Vec<_>>(),
     })
 }
 
@@ -276,6 +347,7 @@ pub fn report_json(r: &FunctionReport) -> Value {
         "literal": r.literal.as_ref().map(error_json),
         "fragment": r.fragment.as_ref().map(error_json),
         "cpu_f32": r.cpu_f32.as_ref().map(error_json),
+        "conformant": r.conformant.as_ref().map(conformant_json),
         "hostile": r.hostile.as_ref().map(|h| json!({"errors": error_json(&h.errors), "exempt_nonfinite_inputs": h.exempt, "exempt_ill_conditioned": h.exempt_ill_conditioned, "ill_conditioned_nonfinite": h.ill_conditioned_nonfinite, "ill_conditioned_nonfinite_input": h.ill_conditioned_nonfinite_input, "counts": h.counts})),
         "known_defects": r.defects.iter().map(|d| json!({
             "name": d.name,
@@ -408,6 +480,11 @@ fn print_table(
             hostile,
             pass_word(r),
         );
+    }
+    for r in reports {
+        if let Some(c) = &r.conformant {
+            println!("{}: {}", r.name, conformant_line(c));
+        }
     }
     for r in reports {
         for d in &r.defects {

@@ -125,15 +125,16 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
     let started = std::time::Instant::now();
     let (report, ran) = match args.model {
-        crate::check::Model::Exact => {
-            args.no_gpu_flags()?;
-            let report = refshade::eval::check::check_custom::<refshade::eval::Exact>(
+        crate::check::Model::Eval(model) => {
+            args.no_gpu_flags(model)?;
+            let report = refshade::eval::check::check_custom(
                 &custom,
                 &plan,
                 refshade::limits::EVAL_LOOP_BUDGET,
+                model,
             )
             .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
-            (report, Ran::Model("exact"))
+            (report, Ran::Model(model.name()))
         }
         crate::check::Model::Gpu => on_gpu(&custom, &plan, backends)?,
     };
@@ -213,7 +214,7 @@ fn on_gpu(
     _: Option<crate::device::Backends>,
 ) -> Result<(refshade::report::FunctionReport, Ran), CliError> {
     Err(CliError::NoAdapter(
-        "--shader needs a GPU or --model exact: this refshade was built without its `gpu` feature"
+        "--shader needs a GPU or --model exact|conformant: this refshade was built without its `gpu` feature"
             .into(),
     ))
 }
@@ -288,6 +289,7 @@ fn print_verdicts(
             Verdict::Fragment => r.fragment.as_ref(),
             Verdict::Hostile => r.hostile.as_ref().map(|h| &h.errors),
             Verdict::CpuF32 => r.cpu_f32.as_ref(),
+            Verdict::Conformant => r.conformant.as_ref().map(|c| &c.errors),
         };
         let Some(e) = e else { continue };
         match verdict {
@@ -320,6 +322,9 @@ fn print_verdicts(
             ),
             _ => row(verdict.name(), e, pass, counts),
         }
+    }
+    if let Some(c) = &r.conformant {
+        println!("conformant: {}", crate::check::conformant_line(c));
     }
     if let Some(h) = &r.hostile {
         println!(

@@ -373,25 +373,29 @@ fn an_ill_conditioned_row_still_owes_a_finite_result() {
     assert!(first[1].as_f64().unwrap() > 1.0, "ξ.y past 1: {first:?}");
 }
 
+/// `refshade check --json` in the number model `model` with `args`, with every Vulkan
+/// driver and EGL hidden: its JSON and exit status.
+fn check_in_model(model: &str, args: &[&str]) -> (serde_json::Value, Option<i32>) {
+    let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+        .args(["check", "--model", model, "--json"])
+        .args(args)
+        .env("VK_DRIVER_FILES", "/nonexistent")
+        .env("VK_ICD_FILENAMES", "/nonexistent")
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent")
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
+    assert_eq!(json["model"], model);
+    assert!(json["adapter"].is_null());
+    (json, out.status.code())
+}
+
 /// `check --shader --model exact` on the naga IR evaluator, with every Vulkan driver and EGL
 /// hidden, so that no adapter could be found: the same verdicts as on a GPU, from the model.
 #[test]
 fn users_wgsl_and_glsl_are_checked_in_the_exact_model_without_a_gpu() {
-    let run = |args: &[&str]| {
-        let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
-            .args(["check", "--model", "exact", "--json", "--count", "20000"])
-            .args(args)
-            .env("VK_DRIVER_FILES", "/nonexistent")
-            .env("VK_ICD_FILENAMES", "/nonexistent")
-            .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent")
-            .output()
-            .unwrap();
-        let json: serde_json::Value = serde_json::from_slice(&out.stdout)
-            .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&out.stderr)));
-        assert_eq!(json["model"], "exact");
-        assert!(json["adapter"].is_null());
-        (json, out.status.code())
-    };
+    let run = |args: &[&str]| check_in_model("exact", &[&["--count", "20000"], args].concat());
     let ggx = |file: &str| {
         run(&[
             "--shader",
@@ -437,4 +441,44 @@ fn users_wgsl_and_glsl_are_checked_in_the_exact_model_without_a_gpu() {
     ]);
     assert_eq!(failed(&json), ["hostile"], "{json}");
     assert_eq!(code, Some(1));
+}
+
+#[test]
+fn the_pow_schlick_may_fail_on_a_conformant_gpu_at_every_count_and_pow_decides_it() {
+    // With every Vulkan and EGL driver hidden: the conformant model needs none. At each
+    // count the exact result passes everywhere, and some rows reach past the 10-ulp bound
+    // on some conformant GPU, by pow's exp2(y · log2 x) allowance (at VoH = 1, pow(0, 5) is
+    // outside log2's domain: anything).
+    for count in ["10000", "100000"] {
+        let (json, code) = check_in_model(
+            "conformant",
+            &[
+                "--count",
+                count,
+                "--shader",
+                &shader("schlick_pow.wgsl"),
+                "--against",
+                "fresnel_schlick",
+                "--function",
+                "F_Schlick",
+                "--hostile",
+                "skip",
+            ],
+        );
+        assert_eq!(code, Some(1), "{json}");
+        assert_eq!(failed(&json), ["conformant"], "{json}");
+        let c = &json["conformant"];
+        assert_eq!(c["fails"], 0, "{c}");
+        assert_eq!(c["exact_outside"], 0, "{c}");
+        assert!(c["may_fail"].as_u64().unwrap() > 0, "{c}");
+        let decided = c["blamed"][0]["op"].as_str().unwrap();
+        assert!(decided.starts_with("pow"), "{c}");
+        assert!(
+            c["worst_blame"]
+                .as_str()
+                .unwrap()
+                .starts_with("pow of x <= 0"),
+            "{c}"
+        );
+    }
 }

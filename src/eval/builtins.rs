@@ -110,13 +110,15 @@ fn lit<F: Float>(x: f32) -> F {
     F::from_f32(x)
 }
 
-/// `dot(a, b)` = a₀b₀ + a₁b₁ + …, summed left to right (as WGSL's formula, and glam).
+/// `dot(a, b)` = a₀b₀ + a₁b₁ + …, summed as the model sums (left to right in `exact`, as
+/// glam does).
 fn dot<F: Float>(a: &[F], b: &[F]) -> F {
-    let mut sum = a[0].mul(b[0]);
-    for (x, y) in a.iter().zip(b).skip(1) {
-        sum = sum.add(x.mul(*y));
+    let mut terms = [F::from_f32(0.0); 4];
+    let n = a.len().min(b.len()).min(4);
+    for (t, (x, y)) in terms.iter_mut().zip(a.iter().zip(b)) {
+        *t = x.mul(*y);
     }
-    sum
+    F::sum(&terms[..n])
 }
 
 fn composite<F: Float>(xs: Vec<F>) -> Value<F> {
@@ -303,7 +305,7 @@ pub(crate) fn math<F: Float>(fun: MathFunction, args: &[Value<F>]) -> Out<F> {
         // mix(e1, e2, e3) = e1 (1 − e3) + e2 e3.
         M::Mix => zip3(a, arg(1)?, arg(2)?, &mut |x, y, t| {
             let (x, y, t) = (float(x)?, float(y)?, float(t)?);
-            Ok(Value::F32(x.mul(lit::<F>(1.0).sub(t)).add(y.mul(t))))
+            Ok(Value::F32(x.mix(y, t)))
         }),
         // step(edge, x) = 1 if edge ≤ x, else 0.
         M::Step => zip(a, arg(1)?, &mut |edge, x| {
@@ -417,15 +419,15 @@ fn columns<F: Float>(m: &Value<F>) -> Result<Vec<Vec<F>>, Refused> {
     }
 }
 
-/// `m · v` for column-major `m`: Σⱼ column j · vⱼ, summed left to right (as glam does).
+/// `m · v` for column-major `m`: Σⱼ column j · vⱼ, each row's sum as a dot product's
+/// (left to right in `exact`, as glam does).
 fn mat_vec<F: Float>(m: &[Vec<F>], v: &[F]) -> Vec<F> {
-    let mut out: Vec<F> = m[0].iter().map(|c| c.mul(v[0])).collect();
-    for (column, x) in m.iter().zip(v).skip(1) {
-        for (o, c) in out.iter_mut().zip(column) {
-            *o = o.add(c.mul(*x));
-        }
-    }
-    out
+    (0..m[0].len())
+        .map(|i| {
+            let row: Vec<F> = m.iter().map(|column| column[i]).collect();
+            dot(&row, v)
+        })
+        .collect()
 }
 
 /// A binary operator.

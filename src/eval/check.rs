@@ -5,12 +5,15 @@
 //! `f32` body, and `bit_identical` says on how many rows the model's result has the Rust
 //! body's bits.
 
-use super::rows::{CompileError, Compiled};
-use super::{EvalError, Float};
+use super::rows::{CompileError, Compiled, Enclosure};
+use super::{EvalError, Exact};
 use crate::catalogue::{Arg, Entry, Shape, Tolerance};
 use crate::inputs::{owed, stream_inputs, Batch, HostilePolicy, Owed, Plan};
+use crate::measure::error_of;
 use crate::measure::evaluate;
-use crate::report::{check_chunk_rows, DefectRows, FunctionReport, HostileReport, Tally};
+use crate::report::{
+    check_chunk_rows, ConformantReport, DefectRows, FunctionReport, HostileReport, Tally,
+};
 
 /// Why a model check did not run.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -43,23 +46,22 @@ impl core::fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
-/// Every row of `batch` through `compiled` under `budget`, on every available core: each
-/// row's result, `None` where its loops ran past the budget.
-fn run_parallel<F: Float>(
-    compiled: &Compiled,
-    shapes: &[Shape],
+/// `row(i)` for every row of `batch`, on every available core: each row's result, `None`
+/// where its loops ran past the budget.
+fn run_parallel<T: Send>(
     batch: &Batch,
-    budget: u64,
-) -> Result<Vec<Option<Vec<f32>>>, EvalError> {
+    row: impl Fn(usize) -> Result<T, EvalError> + Sync,
+) -> Result<Vec<Option<T>>, EvalError> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let per_thread = batch.len().div_ceil(threads).max(1);
-    let parts: Vec<Result<Vec<Option<Vec<f32>>>, EvalError>> = std::thread::scope(|scope| {
+    let row = &row;
+    let parts: Vec<Result<Vec<Option<T>>, EvalError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..batch.len())
             .step_by(per_thread)
             .map(|first| {
                 scope.spawn(move || {
                     (first..batch.len().min(first + per_thread))
-                        .map(|i| match compiled.run_row::<F>(shapes, batch, i, budget) {
+                        .map(|i| match row(i) {
                             Ok(v) => Ok(Some(v)),
                             Err(EvalError::LoopBudget { .. }) => Ok(None),
                             Err(e) => Err(e),
@@ -83,14 +85,36 @@ fn run_parallel<F: Float>(
 /// The name under which rows past the loop budget are left out of a model check's verdicts.
 pub const PAST_THE_BUDGET: &str = "past-the-loop-budget";
 
-/// Checks `entry`'s WGSL twin in the model `F` over `plan`'s domain rows, edge cases and
+/// The number model a check runs in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// [`crate::eval::Exact`]: every operation correctly rounded.
+    Exact,
+    /// [`crate::eval::Exact`] for the verdicts an ideal machine gets, and
+    /// [`crate::eval::Conformant`]'s intervals for what every conformant GPU gets
+    /// ([`FunctionReport::conformant`]).
+    Conformant,
+}
+
+impl Model {
+    /// Its name in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Exact => "exact",
+            Model::Conformant => "conformant",
+        }
+    }
+}
+
+/// Checks `entry`'s WGSL twin in `model` over `plan`'s domain rows, edge cases and
 /// hostile table (as `plan.hostile` says), each call's loops under `budget` iterations: rows
 /// past it are left out of the verdicts and counted under [`PAST_THE_BUDGET`] in the
 /// report's `defects`. The report's `cpu_f32` is the Rust body's.
-pub fn check_entry<F: Float>(
+pub fn check_entry(
     entry: &Entry,
     plan: &Plan,
     budget: u64,
+    model: Model,
 ) -> Result<FunctionReport, ModelError> {
     let compiled = Compiled::entry(entry).map_err(ModelError::Compile)?;
     let measured = Measured {
@@ -100,18 +124,19 @@ pub fn check_entry<F: Float>(
         tolerance: entry.gpu_bound(),
         cpu_tolerance: Some(entry.tolerance),
     };
-    measured.run::<F>(&compiled, plan, budget, |batch| {
+    measured.run(&compiled, plan, budget, model, |batch| {
         let (reference, cpu) = evaluate(entry, batch);
         Ok((reference, Some(cpu)))
     })
 }
 
-/// Checks a user's shader ([`crate::intake::Custom`]: WGSL, or GLSL naga translated) in the
-/// model `F`, as [`check_entry`] does, against its reference.
-pub fn check_custom<F: Float>(
+/// Checks a user's shader ([`crate::intake::Custom`]: WGSL, or GLSL naga translated) in
+/// `model`, as [`check_entry`] does, against its reference.
+pub fn check_custom(
     custom: &crate::intake::Custom<'_>,
     plan: &Plan,
     budget: u64,
+    model: Model,
 ) -> Result<FunctionReport, ModelError> {
     let sig = &custom.signature;
     let compiled = Compiled::wgsl(&custom.source, &sig.name).map_err(ModelError::Compile)?;
@@ -122,7 +147,7 @@ pub fn check_custom<F: Float>(
         tolerance: custom.tolerance,
         cpu_tolerance: None,
     };
-    measured.run::<F>(&compiled, plan, budget, |batch| {
+    measured.run(&compiled, plan, budget, model, |batch| {
         let mut reference = Vec::with_capacity(batch.len() * measured.components);
         for i in 0..batch.len() {
             let (r, u) = batch.row(i);
@@ -151,11 +176,12 @@ struct Measured<'a> {
 impl Measured<'_> {
     /// The plan's rows through `compiled`, measured against `reference(batch)` (the `f64`
     /// reference, and the CPU `f32` results where there are some).
-    fn run<F: Float>(
+    fn run(
         &self,
         compiled: &Compiled,
         plan: &Plan,
         budget: u64,
+        model: Model,
         reference: impl Fn(&Batch) -> Result<(Vec<f64>, Option<Vec<f32>>), ModelError>,
     ) -> Result<FunctionReport, ModelError> {
         let shapes: Vec<Shape> = self.args.iter().map(|a| a.shape).collect();
@@ -166,18 +192,39 @@ impl Measured<'_> {
             crate::catalogue::uint_slots(self.args),
             os,
         );
+        let mut intervals =
+            (model == Model::Conformant).then(|| Intervals::new(os, self.tolerance));
         let mut model = Tally::new(os, self.tolerance);
         let mut edges = Tally::new(os, self.tolerance);
         let mut cpu = self.cpu_tolerance.map(|t| Tally::new(os, t));
         let mut left_out = 0;
         let mut add = |tally: &mut Tally, first: usize, batch: &Batch| -> Result<(), ModelError> {
             let (reference, cpu32) = reference(batch)?;
-            let results =
-                run_parallel::<F>(compiled, &shapes, batch, budget).map_err(ModelError::Eval)?;
+            let results = run_parallel(batch, |i| {
+                compiled.run_row::<Exact>(&shapes, batch, i, budget)
+            })
+            .map_err(ModelError::Eval)?;
             let kept: Vec<usize> = (0..batch.len()).filter(|&i| results[i].is_some()).collect();
             left_out += batch.len() - kept.len();
             let values: Vec<f32> = results.into_iter().flatten().flatten().collect();
             tally.add(batch, first, &kept, &values, &reference, cpu32.as_deref());
+            if let Some(intervals) = &mut intervals {
+                let budget = budget.min(crate::limits::CONFORMANT_LOOP_BUDGET);
+                let mut enclosures = run_parallel(batch, |i| {
+                    if kept.binary_search(&i).is_ok() {
+                        compiled.enclose_row(&shapes, batch, i, budget).map(Some)
+                    } else {
+                        Ok(None)
+                    }
+                })
+                .map_err(ModelError::Eval)?;
+                // A kept row whose paths ran past the budget has no interval (None).
+                let enclosures: Vec<Option<Enclosure>> = kept
+                    .iter()
+                    .map(|&i| enclosures[i].take().flatten())
+                    .collect();
+                intervals.add(batch, first, &kept, &values, &enclosures, &reference);
+            }
             if let (Some(cpu), Some(cpu32)) = (&mut cpu, &cpu32) {
                 let all: Vec<usize> = (0..batch.len()).collect();
                 cpu.add(batch, first, &all, cpu32, &reference, None);
@@ -193,8 +240,10 @@ impl Measured<'_> {
         } else {
             let batch = &streamed.hostile;
             let (reference, _) = reference(batch)?;
-            let results =
-                run_parallel::<F>(compiled, &shapes, batch, budget).map_err(ModelError::Eval)?;
+            let results = run_parallel(batch, |i| {
+                compiled.run_row::<Exact>(&shapes, batch, i, budget)
+            })
+            .map_err(ModelError::Eval)?;
             Some(self.hostile(batch, &results, &reference, plan.hostile, &mut left_out))
         };
         let mut report = FunctionReport {
@@ -205,6 +254,7 @@ impl Measured<'_> {
             edges: Some(edges.finish()),
             cpu_f32: cpu.map(Tally::finish),
             hostile,
+            conformant: intervals.map(Intervals::finish),
             defects: (left_out > 0)
                 .then_some(DefectRows {
                     name: PAST_THE_BUDGET,
@@ -260,6 +310,126 @@ impl Measured<'_> {
             ill_conditioned_nonfinite: ill_report.nonfinite,
             ill_conditioned_nonfinite_input: ill_report.nonfinite_input,
             counts: policy == HostilePolicy::Fail,
+        }
+    }
+}
+
+/// The `conformant` model's tally: each row's interval against the tolerance, classed.
+struct Intervals {
+    components: usize,
+    tolerance: Tolerance,
+    errors: Tally,
+    report: ConformantReport,
+    worst_ulp: f64,
+    blamed: Vec<(&'static str, usize)>,
+}
+
+impl Intervals {
+    fn new(components: usize, tolerance: Tolerance) -> Intervals {
+        Intervals {
+            components,
+            tolerance,
+            errors: Tally::new(components, tolerance),
+            report: ConformantReport::default(),
+            worst_ulp: -1.0,
+            blamed: Vec::new(),
+        }
+    }
+
+    /// Whether every component of `values` is within the tolerance of `reference`.
+    fn passes(&self, values: &[f64], reference: &[f64]) -> bool {
+        values.iter().zip(reference).all(|(v, r)| {
+            let (ulp, abs, _) = error_of(*v, *r);
+            self.tolerance.admits(ulp, abs)
+        })
+    }
+
+    /// Rows `rows` of `batch`: their exact results `exact` and their enclosures, one for
+    /// each of `rows`; `reference` holds every row of `batch`.
+    fn add(
+        &mut self,
+        batch: &Batch,
+        first: usize,
+        rows: &[usize],
+        exact: &[f32],
+        enclosures: &[Option<Enclosure>],
+        reference: &[f64],
+    ) {
+        let os = self.components;
+        let mut farthest = Vec::with_capacity(rows.len() * os);
+        let mut measured = Vec::with_capacity(rows.len());
+        for (k, (&row, e)) in rows.iter().zip(enclosures).enumerate() {
+            let Some(e) = e else {
+                self.report.past_budget += 1;
+                continue;
+            };
+            measured.push(row);
+            let want = &reference[row * os..(row + 1) * os];
+            let point: Vec<f64> = exact[k * os..(k + 1) * os]
+                .iter()
+                .map(|x| f64::from(*x))
+                .collect();
+            let far: Vec<f64> = (0..os)
+                .map(|c| match e.bounds.get(c) {
+                    Some(&(lo, hi)) if lo.is_finite() && hi.is_finite() => {
+                        let (lo, hi) = (f64::from(lo), f64::from(hi));
+                        if (lo - want[c]).abs() > (hi - want[c]).abs() {
+                            lo
+                        } else {
+                            hi
+                        }
+                    }
+                    _ => f64::NAN,
+                })
+                .collect();
+            let inside = (0..os).all(|c| match e.bounds.get(c) {
+                Some(&(lo, hi)) => {
+                    let x = exact[k * os + c];
+                    x.is_nan() || (lo <= x && x <= hi) || !(lo.is_finite() && hi.is_finite())
+                }
+                None => true,
+            });
+            self.report.exact_outside += usize::from(!inside);
+            let blame = e.blame.map_or("correct rounding", |b| b.op);
+            if !self.passes(&point, want) {
+                self.report.fails += 1;
+            } else if self.passes(&far, want) {
+                self.report.every += 1;
+            } else {
+                self.report.may_fail += 1;
+                match self.blamed.iter_mut().find(|(op, _)| *op == blame) {
+                    Some((_, n)) => *n += 1,
+                    None => self.blamed.push((blame, 1)),
+                }
+            }
+            let ulp = far
+                .iter()
+                .zip(want)
+                .map(|(v, r)| error_of(*v, *r).0)
+                .fold(0.0, f64::max);
+            let ulp = if ulp.is_nan() { f64::INFINITY } else { ulp };
+            if ulp > self.worst_ulp {
+                self.worst_ulp = ulp;
+                self.report.worst_bounds = e.bounds.clone();
+                self.report.worst_blame = Some(blame.to_string());
+            }
+            farthest.extend(far.iter().map(|x| *x as f32));
+        }
+        self.errors
+            .add(batch, first, &measured, &farthest, reference, None);
+    }
+
+    fn finish(self) -> ConformantReport {
+        let mut blamed: Vec<(String, usize)> = self
+            .blamed
+            .into_iter()
+            .map(|(op, n)| (op.to_string(), n))
+            .collect();
+        blamed.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+        ConformantReport {
+            errors: self.errors.finish(),
+            blamed,
+            ..self.report
         }
     }
 }

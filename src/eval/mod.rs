@@ -16,12 +16,16 @@ use core::fmt;
 
 mod builtins;
 pub mod check;
+pub mod conformant;
 pub mod number;
+mod paths;
 pub mod rows;
 mod run;
 mod values;
 
+pub use conformant::Conformant;
 pub use number::{Exact, Float};
+pub use paths::TooManyPaths;
 pub use run::{Evaluator, MAX_CALL_DEPTH};
 
 /// A value of the evaluated program: `f32`s in the model `F`, integers and booleans exactly.
@@ -61,6 +65,25 @@ impl<F: Float> Value<F> {
     pub fn flatten(&self) -> Option<Vec<f32>> {
         let mut out = Vec::new();
         self.flatten_into(&mut out).then_some(out)
+    }
+
+    /// The value's lowest and highest `f32`s in the order of [`Value::flatten`] (each value
+    /// twice in a model of points), or `None` for a value holding a pointer.
+    pub fn bounds(&self) -> Option<Vec<(f32, f32)>> {
+        let mut out = Vec::new();
+        self.each_float(&mut |x| out.push(x)).then_some(out)
+    }
+
+    fn each_float(&self, out: &mut impl FnMut((f32, f32))) -> bool {
+        match self {
+            Value::F32(x) => out(x.bounds()),
+            Value::I32(x) => out((*x as f32, *x as f32)),
+            Value::U32(x) => out((*x as f32, *x as f32)),
+            Value::Bool(b) => out((f32::from(u8::from(*b)), f32::from(u8::from(*b)))),
+            Value::Composite(parts) => return parts.iter().all(|p| p.each_float(out)),
+            Value::Pointer(_) => return false,
+        }
+        true
     }
 
     fn flatten_into(&self, out: &mut Vec<f32>) -> bool {

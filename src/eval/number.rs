@@ -33,6 +33,18 @@ pub trait Float: Copy + Debug + PartialEq + 'static {
     fn neg(self) -> Self;
     /// `fma(self, b, c)`.
     fn fma(self, b: Self, c: Self) -> Self;
+    /// `mix(self, y, t)`: `self (1 - t) + y t`, WGSL's formula.
+    fn mix(self, y: Self, t: Self) -> Self {
+        self.mul(Self::from_f32(1.0).sub(t)).add(y.mul(t))
+    }
+    /// The sum of a dot product's terms (at least one), left to right.
+    fn sum(terms: &[Self]) -> Self {
+        terms[1..].iter().fold(terms[0], |s, x| s.add(*x))
+    }
+    /// The lowest and highest value this stands for (one value twice in a model of points).
+    fn bounds(self) -> (f32, f32) {
+        (self.to_f32(), self.to_f32())
+    }
     /// A one-argument builtin that WGSL gives an accuracy of its own (`sqrt`, `exp2`, …).
     fn unary(self, f: Unary) -> Self;
     /// `pow(self, y)` or `atan2(self, y)`.

@@ -59,6 +59,15 @@ impl<'m> Evaluator<'m> {
         function: Handle<Function>,
         args: Vec<Value<F>>,
     ) -> Result<Option<Value<F>>, EvalError> {
+        self.call_counting(function, args).map(|(v, _)| v)
+    }
+
+    /// [`Evaluator::call`], and the loop iterations it ran.
+    pub fn call_counting<F: Float>(
+        &self,
+        function: Handle<Function>,
+        args: Vec<Value<F>>,
+    ) -> Result<(Option<Value<F>>, u64), EvalError> {
         let f = &self.module.functions[function];
         if args.len() != f.arguments.len() {
             return Err(EvalError::Arguments {
@@ -76,7 +85,8 @@ impl<'m> Evaluator<'m> {
             iterations: 0,
             budget: self.budget,
         };
-        run.call(function, args)
+        let v = run.call(function, args)?;
+        Ok((v, run.iterations))
     }
 }
 
