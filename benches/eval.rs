@@ -1,6 +1,7 @@
 //! The naga IR evaluator's speed: `cargo bench --features eval --bench eval`.
 //!
-//! Rows a second of catalogue twins in the `exact` model on one core, over the rows
+//! Rows a second of catalogue twins in the `exact` and `conformant` models on one core (the
+//! conformant rows following every path of their undecided comparisons), over the rows
 //! `refshade check` draws, beside the Rust `f32` body's on the same rows (both include
 //! making the arguments). With `--features gpu`, `refshade check`'s GPU figures for the
 //! same functions are in `cargo bench --features gpu --bench harness`.
@@ -15,8 +16,10 @@ use refshade::inputs::random;
 
 fn main() {
     let rows = 200_000;
-    println!("| function | exact model, rows/s (one core) | Rust f32 body, rows/s | ratio |");
-    println!("|---|---|---|---|");
+    println!(
+        "| function | exact model, rows/s (one core) | conformant model, rows/s | Rust f32 body, rows/s | body / exact |"
+    );
+    println!("|---|---|---|---|---|");
     for name in [
         "d_ggx",
         "brdf_metallic_roughness",
@@ -32,6 +35,11 @@ fn main() {
         let model = rows as f64 / start.elapsed().as_secs_f64();
         black_box(values);
         let start = Instant::now();
+        for i in 0..batch.len() {
+            black_box(compiled.enclose_row(&shapes, &batch, i, 1 << 16).unwrap());
+        }
+        let conformant = rows as f64 / start.elapsed().as_secs_f64();
+        let start = Instant::now();
         let mut reals = Vec::new();
         for i in 0..batch.len() {
             let (r, u) = batch.row(i);
@@ -41,7 +49,7 @@ fn main() {
         }
         let body = rows as f64 / start.elapsed().as_secs_f64();
         println!(
-            "| `{name}` | {model:.3e} | {body:.3e} | {:.0} |",
+            "| `{name}` | {model:.3e} | {conformant:.3e} | {body:.3e} | {:.0} |",
             body / model
         );
     }

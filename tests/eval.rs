@@ -158,6 +158,18 @@ fn count(n: u32) -> f32 {
     assert_eq!(c.module().functions.len(), 1);
 }
 
+/// A bound as docs/parity.md writes it.
+fn bound(t: refshade::catalogue::Tolerance) -> String {
+    if t.abs > 0.0 {
+        format!("{} or {:e}", t.ulp, t.abs)
+    } else {
+        format!("{}", t.ulp)
+    }
+}
+
+/// The conformant model over every catalogue function, 300 domain rows and the edges each:
+/// every row classed, every exact result inside its interval, and the table of
+/// docs/parity.md ("The conformant model") as the model gives it.
 #[test]
 fn every_catalogue_function_runs_in_the_conformant_model_around_its_exact_result() {
     use refshade::eval::Conformant;
@@ -167,6 +179,9 @@ fn every_catalogue_function_runs_in_the_conformant_model_around_its_exact_result
         ..Plan::default()
     };
     let mut outside = Vec::new();
+    let mut table = String::from(
+        "| function | CPU bound | GPU bound | conformant reach | rows that may fail | the widest row decided by |\n|---|---|---|---|---|---|\n",
+    );
     for entry in CATALOGUE {
         let report = check_entry(entry, &plan, 2_000, Model::Conformant)
             .unwrap_or_else(|e| panic!("{}: {e}", entry.name));
@@ -183,8 +198,27 @@ fn every_catalogue_function_runs_in_the_conformant_model_around_its_exact_result
         if c.exact_outside > 0 {
             outside.push((entry.name, c.exact_outside));
         }
+        let reach = if c.errors.nonfinite > 0 {
+            "anything".to_string()
+        } else {
+            format!("{:.1}", c.errors.max_ulp)
+        };
+        table.push_str(&format!(
+            "| `{}` | {} | {} | {reach} | {} of {} | {} |\n",
+            entry.name,
+            bound(entry.tolerance),
+            bound(entry.gpu_bound()),
+            c.may_fail,
+            report.count,
+            c.worst_blame.as_deref().unwrap_or("correct rounding"),
+        ));
     }
     assert!(outside.is_empty(), "{outside:?}");
+    let doc = include_str!("../docs/parity.md");
+    assert!(
+        doc.contains(&table),
+        "docs/parity.md's conformant table differs from the model's; it should read:\n{table}"
+    );
     // A point stays a point through exact operations.
     let x = Conformant::new(0.5, 0.5);
     assert_eq!(
