@@ -43,13 +43,15 @@ pub struct CheckArgs {
     /// The hostile table: skip it, report its verdict without counting it, or fail on it.
     #[arg(long, default_value = "report", value_parser = hostile_policy)]
     pub hostile: HostilePolicy,
-    /// What evaluates the WGSL: `gpu` (the adapter, default), `exact` (the naga IR
-    /// evaluator, every operation correctly rounded in f32) or `conformant` (the evaluator
-    /// in interval arithmetic under WGSL's accuracy rules: what every conformant GPU may
-    /// return); the two models need no GPU.
-    #[arg(long, default_value = "gpu", value_parser = model)]
-    pub model: Model,
-    /// Your shader to check instead of the catalogue: .wgsl, or GLSL (.glsl, .frag, .vert, .comp).
+    /// What evaluates the WGSL: `gpu` (the adapter), `exact` (the naga IR evaluator, every
+    /// operation correctly rounded in f32) or `conformant` (the evaluator in interval
+    /// arithmetic under WGSL's accuracy rules: what every conformant GPU may return); the
+    /// two models need no GPU. Default: the adapter, and without one the CPU column (the
+    /// catalogue) or the conformant model (--shader), which the header names.
+    #[arg(long, value_parser = model)]
+    pub model: Option<Model>,
+    /// Your shader to check instead of the catalogue: .wgsl, GLSL (.glsl, .frag, .vert, .comp),
+    /// HLSL (.hlsl, through glslangValidator) or a SPIR-V module (.spv).
     #[arg(long, value_name = "FILE")]
     pub shader: Option<std::path::PathBuf>,
     /// The catalogue term your shader is checked against (its reference, domains and tolerance).
@@ -62,7 +64,7 @@ pub struct CheckArgs {
     /// The function --call defaults to calling (default: TERM).
     #[arg(long, value_name = "NAME")]
     pub function: Option<String>,
-    /// The shader's language, where its extension does not say: wgsl or glsl.
+    /// The shader's language, where its extension does not say: wgsl, glsl, hlsl or spirv.
     #[arg(long, value_name = "LANG")]
     pub lang: Option<String>,
     /// The bound instead of the term's: ULP or ULP,ABS.
@@ -164,7 +166,7 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         catalogue::find(name)?;
     }
     args.plan(false)?;
-    if let Model::Eval(model) = args.model {
+    if let Some(Model::Eval(model)) = args.model {
         args.no_gpu_flags(model)?;
         return run_model(args, model);
     }

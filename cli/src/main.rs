@@ -10,6 +10,7 @@ mod check;
 mod device;
 mod error;
 mod export;
+mod foreign;
 mod prove;
 mod render;
 mod shader;

@@ -48,8 +48,8 @@ fn narrowing(word: &str) -> Result<(String, f64, f64), CliError> {
     Ok((arg.trim().to_string(), lo, hi))
 }
 
-/// The text of a shader file: a regular file of at most 16 MiB.
-pub fn read_shader(path: &std::path::Path) -> Result<String, CliError> {
+/// The file at `path`, at most [`MAX_SHADER_BYTES`], as bytes.
+pub fn read_shader_bytes(path: &std::path::Path) -> Result<Vec<u8>, CliError> {
     use std::io::Read;
     let shown = path.display();
     let file = std::fs::File::open(path)
@@ -57,20 +57,27 @@ pub fn read_shader(path: &std::path::Path) -> Result<String, CliError> {
     if !file.metadata().is_ok_and(|m| m.is_file()) {
         return Err(CliError::Usage(format!("{shown} is not a regular file")));
     }
-    let mut source = String::new();
+    let mut bytes = Vec::new();
     file.take(MAX_SHADER_BYTES + 1)
-        .read_to_string(&mut source)
+        .read_to_end(&mut bytes)
         .map_err(|e| CliError::Usage(format!("cannot read {shown}: {e}")))?;
-    if source.len() as u64 > MAX_SHADER_BYTES {
+    if bytes.len() as u64 > MAX_SHADER_BYTES {
         return Err(CliError::Usage(format!(
             "{shown} is larger than {} MiB",
             MAX_SHADER_BYTES >> 20
         )));
     }
-    Ok(source)
+    Ok(bytes)
+}
+
+/// The text file at `path`, at most [`MAX_SHADER_BYTES`].
+pub fn read_shader(path: &std::path::Path) -> Result<String, CliError> {
+    String::from_utf8(read_shader_bytes(path)?)
+        .map_err(|e| CliError::Usage(format!("cannot read {}: {e}", path.display())))
 }
 
 pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
+    use crate::foreign::Foreign;
     use naga::ShaderStage;
     use refshade::catalogue;
     use refshade::intake::{Custom, Language};
@@ -83,30 +90,49 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     let backends = args.backends()?;
     let plan = args.plan(false)?;
     let shown = path.display().to_string();
-    let language = match args.lang.as_deref() {
-        Some("wgsl") => Language::Wgsl,
-        Some("glsl") => match Language::of_path(&shown) {
+    let extension = shown.rsplit_once('.').map_or("", |(_, e)| e);
+    let foreign = match args.lang.as_deref() {
+        Some(word) => Foreign::of_word(word),
+        None => Foreign::of_word(extension),
+    };
+    let language = match (args.lang.as_deref(), foreign) {
+        (_, Some(_)) => Language::Wgsl,
+        (Some("wgsl"), _) => Language::Wgsl,
+        (Some("glsl"), _) => match Language::of_path(&shown) {
             Some(l @ Language::Glsl(_)) => l,
             _ => Language::Glsl(ShaderStage::Fragment),
         },
-        Some(other) => {
+        (Some(other), _) => {
             return Err(CliError::Usage(format!(
-                "--lang: expected wgsl or glsl, got '{other}'"
+                "--lang: expected wgsl, glsl, hlsl or spirv, got '{other}'"
             )))
         }
-        None => Language::of_path(&shown).ok_or_else(|| {
+        (None, None) => Language::of_path(&shown).ok_or_else(|| {
             CliError::Usage(format!(
-                "{shown}: cannot tell the language from the extension; name it with --lang wgsl or --lang glsl"
+                "{shown}: cannot tell the language from the extension; name it with --lang wgsl, glsl, hlsl or spirv"
             ))
         })?,
     };
+    if foreign.is_some() && args.call.is_some() {
+        return Err(CliError::Usage(
+            "--call is written in WGSL or GLSL; for --lang hlsl or spirv name the function with --function (its parameters in the term's order)".into(),
+        ));
+    }
     let tolerance = args.tolerance.as_deref().map(tolerance).transpose()?;
     let narrowed = args
         .domain
         .iter()
         .map(|w| narrowing(w))
         .collect::<Result<Vec<_>, _>>()?;
-    let source = read_shader(path)?;
+    let source = match foreign {
+        Some(f) => crate::foreign::wgsl_of(
+            path,
+            f,
+            entry,
+            args.function.as_deref().unwrap_or(entry.name),
+        )?,
+        None => read_shader(path)?,
+    };
     let mut against = Custom::against(entry, &source).language(language);
     if let Some(f) = &args.function {
         against = against.function(f);
@@ -120,23 +146,45 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
     for (arg, lo, hi) in &narrowed {
         against = against.narrow(arg, *lo, *hi);
     }
-    let custom = against
-        .build()
-        .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+    let custom = against.build().map_err(|e| {
+        let hint = match (&e, foreign) {
+            (refshade::intake::ShaderError::NoFunction { .. }, Some(_)) => {
+                format!("; {}", crate::foreign::INLINED_HINT)
+            }
+            _ => String::new(),
+        };
+        CliError::Usage(format!("{shown}: {e}{hint}"))
+    })?;
     let started = std::time::Instant::now();
+    let in_model = |model: refshade::eval::check::Model| -> Result<_, CliError> {
+        let report = refshade::eval::check::check_custom(
+            &custom,
+            &plan,
+            refshade::limits::EVAL_LOOP_BUDGET,
+            model,
+        )
+        .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
+        Ok((report, Ran::Model(model.name())))
+    };
     let (report, ran) = match args.model {
-        crate::check::Model::Eval(model) => {
+        Some(crate::check::Model::Eval(model)) => {
             args.no_gpu_flags(model)?;
-            let report = refshade::eval::check::check_custom(
-                &custom,
-                &plan,
-                refshade::limits::EVAL_LOOP_BUDGET,
-                model,
-            )
-            .map_err(|e| CliError::Usage(format!("{shown}: {e}")))?;
-            (report, Ran::Model(model.name()))
+            in_model(model)?
         }
-        crate::check::Model::Gpu => on_gpu(&custom, &plan, backends)?,
+        Some(crate::check::Model::Gpu) => on_gpu(&custom, &plan, backends)?,
+        // No --model: the adapter where there is one, else every conformant GPU's verdict.
+        None => match on_gpu(&custom, &plan, backends) {
+            // Unless --require-gpu or --backend asked for one.
+            Err(CliError::NoAdapter(why))
+                if args
+                    .no_gpu_flags(refshade::eval::check::Model::Conformant)
+                    .is_ok() =>
+            {
+                eprintln!("refshade: {why}; checking in the conformant model instead");
+                in_model(refshade::eval::check::Model::Conformant)?
+            }
+            other => other?,
+        },
     };
     let elapsed = started.elapsed().as_secs_f64();
     let call = args.call.clone().unwrap_or_else(|| {

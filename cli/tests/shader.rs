@@ -373,15 +373,21 @@ fn an_ill_conditioned_row_still_owes_a_finite_result() {
     assert!(first[1].as_f64().unwrap() > 1.0, "ξ.y past 1: {first:?}");
 }
 
+/// The command line with every Vulkan driver and EGL hidden, so that no adapter is found.
+fn without_drivers() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_refshade"));
+    c.env("VK_DRIVER_FILES", "/nonexistent")
+        .env("VK_ICD_FILENAMES", "/nonexistent")
+        .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent");
+    c
+}
+
 /// `refshade check --json` in the number model `model` with `args`, with every Vulkan
 /// driver and EGL hidden: its JSON and exit status.
 fn check_in_model(model: &str, args: &[&str]) -> (serde_json::Value, Option<i32>) {
-    let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+    let out = without_drivers()
         .args(["check", "--model", model, "--json"])
         .args(args)
-        .env("VK_DRIVER_FILES", "/nonexistent")
-        .env("VK_ICD_FILENAMES", "/nonexistent")
-        .env("__EGL_VENDOR_LIBRARY_FILENAMES", "/nonexistent")
         .output()
         .unwrap();
     let json: serde_json::Value = serde_json::from_slice(&out.stdout)
@@ -481,4 +487,155 @@ fn the_pow_schlick_may_fail_on_a_conformant_gpu_at_every_count_and_pow_decides_i
             "{c}"
         );
     }
+}
+
+/// Whether glslangValidator is on PATH; without it (outside CI) the HLSL tests say so and
+/// skip, and in CI, which installs glslang-tools, that is a failure.
+fn have_glslang() -> bool {
+    let found = Command::new("glslangValidator")
+        .arg("--version")
+        .output()
+        .is_ok();
+    assert!(
+        found || std::env::var("CI").is_err(),
+        "CI=true, but glslangValidator is not on PATH"
+    );
+    if !found {
+        eprintln!("skipping: glslangValidator is not on PATH (apt-get install glslang-tools)");
+    }
+    found
+}
+
+#[test]
+fn hlsl_and_spirv_functions_are_checked_without_a_gpu() {
+    if !have_glslang() {
+        return;
+    }
+    let hlsl = shader("schlick.hlsl");
+    let term = ["--against", "fresnel_schlick", "--function", "F_Schlick"];
+    let count = ["--count", "20000", "--hostile", "skip"];
+    let (json, code) = check_in_model("exact", &[&["--shader", &hlsl][..], &term, &count].concat());
+    assert_eq!(code, Some(0), "{json}");
+    assert!(json["gpu"]["max_ulp"].as_f64().unwrap() <= 10.0, "{json}");
+    // In the conformant model no row fails with the exact result; this form
+    // (f0 + (1 − f0) m⁵) may reach past 10 ULP on a row or so of 20,000 on some GPU.
+    let (hlsl_json, _) = check_in_model(
+        "conformant",
+        &[&["--shader", &hlsl][..], &term, &count].concat(),
+    );
+    let conformant = &hlsl_json["conformant"];
+    assert_eq!(conformant["fails"], 0, "{hlsl_json}");
+    assert_eq!(conformant["exact_outside"], 0, "{hlsl_json}");
+    assert!(conformant["may_fail"].as_u64().unwrap() < 10, "{hlsl_json}");
+    // The same function as a SPIR-V module, compiled as a renderer's build would (glslang
+    // mangles its name to `F_Schlick(vf3;f1;` and passes its parameters by pointer).
+    let dir = std::env::temp_dir().join(format!("refshade-spirv-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let source = dir.join("schlick.hlsl");
+    let module = dir.join("schlick.spv");
+    std::fs::write(
+        &source,
+        format!(
+            "{}\nfloat4 main() : SV_Target {{ return float4(F_Schlick(float3(0.5, 0.5, 0.5), 0.5), 1.0); }}\n",
+            std::fs::read_to_string(&hlsl).unwrap()
+        ),
+    )
+    .unwrap();
+    let out = Command::new("glslangValidator")
+        .args(["-D", "-V", "-Od", "-S", "frag", "-e", "main", "-o"])
+        .args([&module, &source])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let spv = module.display().to_string();
+    // The module reads as the HLSL did: the same rows in the same classes.
+    let (json, _) = check_in_model(
+        "conformant",
+        &[&["--shader", &spv][..], &term, &count].concat(),
+    );
+    assert_eq!(json["conformant"], hlsl_json["conformant"], "{json}");
+    assert_eq!(json["gpu"], hlsl_json["gpu"], "{json}");
+    // Compiled with inlining, the function is gone: the error says how to keep it.
+    let inlined = dir.join("inlined.spv");
+    let out = Command::new("glslangValidator")
+        .args(["-D", "-V", "-S", "frag", "-e", "main", "-o"])
+        .args([&inlined, &source])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+        .args(["check", "--model", "exact", "--shader"])
+        .arg(&inlined)
+        .args(term)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("-Od") && err.lines().count() == 1, "{err}");
+}
+
+#[test]
+fn hlsl_without_glslang_or_with_a_call_is_refused_in_one_line() {
+    let hlsl = shader("schlick.hlsl");
+    for (args, path, says) in [
+        (
+            vec!["--function", "F_Schlick"],
+            "/nonexistent",
+            "needs glslangValidator on PATH",
+        ),
+        (
+            vec!["--call", "F_Schlick(f0, v_dot_h)"],
+            env!("PATH"),
+            "--call is written in WGSL or GLSL",
+        ),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+            .args([
+                "check",
+                "--model",
+                "exact",
+                "--against",
+                "fresnel_schlick",
+                "--shader",
+                &hlsl,
+            ])
+            .args(&args)
+            .env("PATH", path)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says) && err.lines().count() == 1, "{err}");
+    }
+}
+
+#[test]
+fn without_an_adapter_or_a_model_the_shader_is_checked_in_the_conformant_model() {
+    let schlick = ["--against", "fresnel_schlick", "--function", "F_Schlick"];
+    let out = without_drivers()
+        .args(["check", "--json", "--count", "2000", "--shader"])
+        .arg(shader("schlick_pow.wgsl"))
+        .args(schlick)
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["model"], "conformant", "{json}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("checking in the conformant model instead"),
+        "{err}"
+    );
+    // With --require-gpu, no adapter is an error, as before.
+    let out = without_drivers()
+        .args(["check", "--require-gpu", "--shader"])
+        .arg(shader("schlick_pow.wgsl"))
+        .args(schlick)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
 }

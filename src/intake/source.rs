@@ -287,7 +287,7 @@ pub(crate) fn reserved(module: &naga::Module) -> Result<(), ShaderError> {
         .chain(module.types.iter().filter_map(|(_, t)| t.name.clone()))
         .chain(module.entry_points.iter().map(|e| e.name.clone()));
     for name in names {
-        if name.starts_with(HARNESS_PREFIX) && !name.starts_with("refshade_harness_user_main") {
+        if name.starts_with(HARNESS_PREFIX) && !name.starts_with("refshade_harness_user_") {
             return Err(ShaderError::Reserved { name });
         }
     }
