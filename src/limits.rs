@@ -170,6 +170,19 @@ limits! {
     /// are counted and left out of the classes.
     pub const CONFORMANT_LOOP_BUDGET: u64 = 1 << 16;
     bounds "loop iterations of one row in the conformant model";
+
+    /// Before a user's shader runs on a GPU or in a model, `check --shader` runs it on this
+    /// many domain rows and its edges in the exact model: a loop that does not end, or a
+    /// binding the function reads, is refused in one line there, where on the device it
+    /// would hang the command or crash it in the driver.
+    pub const PREFLIGHT_ROWS: usize = 64;
+    bounds "rows of `check --shader`'s preflight";
+
+    /// The loop iterations a user's function may run on one preflight row: lavapipe stops a
+    /// loop at 65,535 iterations, and a shading function runs far fewer; 2^20 ends a loop that
+    /// does not end in about a second.
+    pub const PREFLIGHT_LOOP_BUDGET: u64 = 1 << 20;
+    bounds "loop iterations of one call in `check --shader`'s preflight";
 }
 
 #[cfg(test)]

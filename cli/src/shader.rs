@@ -155,6 +155,13 @@ pub fn run(args: &CheckArgs) -> Result<ExitCode, CliError> {
         };
         CliError::Usage(format!("{shown}: {e}{hint}"))
     })?;
+    refshade::eval::check::preflight(
+        &custom,
+        &plan,
+        refshade::limits::PREFLIGHT_ROWS,
+        refshade::limits::PREFLIGHT_LOOP_BUDGET,
+    )
+    .map_err(|e| CliError::Usage(format!("{shown}: {e}; refshade does not run it further")))?;
     let started = std::time::Instant::now();
     let in_model = |model: refshade::eval::check::Model| -> Result<_, CliError> {
         let report = refshade::eval::check::check_custom(

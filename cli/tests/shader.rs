@@ -639,3 +639,29 @@ fn without_an_adapter_or_a_model_the_shader_is_checked_in_the_conformant_model()
         .unwrap();
     assert_eq!(out.status.code(), Some(3));
 }
+
+/// A function whose loop never ends, or that reads a binding, is refused in one line by the
+/// preflight in the exact model, before any GPU work (on a device the loop would hang the
+/// command, and the binding crash it in wgpu's error handler).
+#[test]
+fn a_runaway_loop_or_a_binding_is_refused_before_the_gpu_runs_it() {
+    for (file, says) in [
+        ("runaway_loop.wgsl", "loops ran past the budget"),
+        ("uniform_binding.wgsl", "global variable 'scale'"),
+        ("uniform_block.glsl", "global variable"),
+    ] {
+        let started = std::time::Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_refshade"))
+            .args(["check", "--shader", &shader(file), "--against", "d_ggx"])
+            .args(["--call", "D_GGX(alpha, n_dot_h)"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{file}: {err}");
+        assert!(
+            err.contains(says) && err.lines().count() == 1,
+            "{file}: {err}"
+        );
+        assert!(started.elapsed().as_secs() < 10, "{file}");
+    }
+}

@@ -164,6 +164,40 @@ pub fn check_custom(
     })
 }
 
+/// Runs a user's shader in the `exact` model on the first `rows` domain rows of `plan` and
+/// its edges, each call's loops under `budget` iterations: the first error (a loop past the
+/// budget, a resource or a construct the function uses that a check cannot give it),
+/// before any GPU work, where a runaway loop would hang the device and a binding crash it.
+pub fn preflight(
+    custom: &crate::intake::Custom<'_>,
+    plan: &Plan,
+    rows: usize,
+    budget: u64,
+) -> Result<(), ModelError> {
+    let sig = &custom.signature;
+    let compiled = Compiled::wgsl(&custom.source, &sig.name).map_err(ModelError::Compile)?;
+    let shapes: Vec<Shape> = sig.args.iter().map(|a| a.shape).collect();
+    let few = Plan {
+        count: rows.max(1),
+        hostile: HostilePolicy::Skip,
+        ..plan.clone()
+    };
+    let mut streamed = stream_inputs(&sig.args, &few);
+    let mut batches = Vec::new();
+    while let Some((_, chunk)) = streamed.domain.next_chunk(rows.max(1)) {
+        batches.push(chunk);
+    }
+    batches.push(streamed.edges);
+    for batch in &batches {
+        for i in 0..batch.len() {
+            compiled
+                .run_row::<Exact>(&shapes, batch, i, budget)
+                .map_err(ModelError::Eval)?;
+        }
+    }
+    Ok(())
+}
+
 /// What a model check measures: a function's name, arguments, result size and bounds.
 struct Measured<'a> {
     name: String,
