@@ -125,13 +125,39 @@ fn composite<F: Float>(xs: Vec<F>) -> Value<F> {
     Value::Composite(xs.into_iter().map(Value::F32).collect())
 }
 
+/// `dot(v, v)`: the sum of the components' squares.
+fn dot_self<F: Float>(v: &[F]) -> F {
+    let mut terms = [F::from_f32(0.0); 4];
+    for (t, x) in terms.iter_mut().zip(v) {
+        *t = x.square();
+    }
+    F::sum(&terms[..v.len().min(4)])
+}
+
 /// `length(v)`: `sqrt(dot(v, v))`, and `abs(x)` for a scalar.
 fn length<F: Float>(v: &[F]) -> F {
     if v.len() == 1 {
         v[0].unary(Unary::Abs)
     } else {
-        dot(v, v).unary(Unary::Sqrt)
+        dot_self(v).unary(Unary::Sqrt)
     }
+}
+
+/// `dot(v, v)` of one value `v` (a vector).
+pub(crate) fn dot_with_itself<F: Float>(v: &Value<F>) -> Out<F> {
+    Ok(Value::F32(dot_self(&floats(v)?)))
+}
+
+/// `v * v` of one value `v`: its square, component by component (a matrix's product with
+/// itself as any product).
+pub(crate) fn square_op<F: Float>(v: &Value<F>) -> Out<F> {
+    if is_matrix(v) {
+        return binary_op(BinaryOperator::Multiply, v, v);
+    }
+    map(v, &mut |x| match x {
+        Value::F32(x) => Ok(Value::F32(x.square())),
+        other => scalar_op(BinaryOperator::Multiply, other, other),
+    })
 }
 
 fn clamp<F: Float>(x: F, lo: F, hi: F) -> F {

@@ -386,6 +386,15 @@ impl Float for Conformant {
         Conformant::result(down(lo), up(hi), worse(a.blame, b.blame))
     }
 
+    fn square(self) -> Self {
+        let x = self.flushed();
+        if x.is_any() || x.lo >= 0.0 || x.hi <= 0.0 {
+            return x.mul(x);
+        }
+        let m = f64::from(x.lo.abs().max(x.hi.abs()));
+        Conformant::result(0.0, up(m * m), x.blame)
+    }
+
     fn div(self, o: Self) -> Self {
         if self.is_any() || o.is_any() {
             return worse_any(self, o);
@@ -765,6 +774,14 @@ mod tests {
         assert_eq!(x.bounds(), (0.0, tiny));
         let p = c(1e-20).mul(c(1e-20));
         assert_eq!(p.bounds().0, 0.0);
+    }
+
+    #[test]
+    fn a_square_is_never_negative_where_a_product_may_be() {
+        let x = Conformant::new(-0.5, 0.25);
+        assert_eq!(x.square().bounds(), (0.0, 0.25));
+        assert_eq!(x.mul(x).bounds(), (-0.125, 0.25));
+        assert_eq!(Conformant::new(2.0, 3.0).square().bounds(), (4.0, 9.0));
     }
 
     #[test]

@@ -33,6 +33,11 @@ pub trait Float: Copy + Debug + PartialEq + 'static {
     fn neg(self) -> Self;
     /// `fma(self, b, c)`.
     fn fma(self, b: Self, c: Self) -> Self;
+    /// `self * self`, one value times itself (never negative, which an interval model can
+    /// know and a product of two intervals cannot).
+    fn square(self) -> Self {
+        self.mul(self)
+    }
     /// `mix(self, y, t)`: `self (1 - t) + y t`, WGSL's formula.
     fn mix(self, y: Self, t: Self) -> Self {
         self.mul(Self::from_f32(1.0).sub(t)).add(y.mul(t))

@@ -2,7 +2,7 @@
 
 use naga::{Block, Expression, Function, Handle, Module, Statement, SwitchValue};
 
-use super::builtins::{binary_op, math, unary_op, Refused};
+use super::builtins::{binary_op, dot_with_itself, math, square_op, unary_op, Refused};
 use super::number::Float;
 use super::values::{compose, convert_value, global, literal, relational, select, zero};
 use super::{EvalError, Place, Value};
@@ -425,6 +425,15 @@ impl<'m, F: Float> Run<'m, F> {
                 let v = self.value(*expr)?;
                 unary_op(*op, &v).map_err(|r| self.error(r))?
             }
+            // One value times itself is a square, which a model of intervals keeps above 0.
+            Expression::Binary {
+                op: naga::BinaryOperator::Multiply,
+                left,
+                right,
+            } if left == right => {
+                let a = self.value(*left)?;
+                square_op(&a).map_err(|r| self.error(r))?
+            }
             Expression::Binary { op, left, right } => {
                 let (a, b) = (self.value(*left)?, self.value(*right)?);
                 binary_op(*op, &a, &b).map_err(|r| self.error(r))?
@@ -444,6 +453,16 @@ impl<'m, F: Float> Run<'m, F> {
             Expression::Relational { fun, argument } => {
                 let v = self.value(*argument)?;
                 relational(*fun, &v).map_err(|r| self.error(r))?
+            }
+            Expression::Math {
+                fun,
+                arg,
+                arg1,
+                arg2,
+                arg3,
+            } if *fun == naga::MathFunction::Dot && *arg1 == Some(*arg) => {
+                let v = self.value(*arg)?;
+                dot_with_itself(&v).map_err(|r| self.error(r))?
             }
             Expression::Math {
                 fun,
