@@ -239,6 +239,46 @@ fn ulps(x: f64) -> String {
     }
 }
 
+/// An input row (its reals, then its integers) as `name = value` pairs of `args`, a vector
+/// as its components in parentheses; the bare list where the row does not fit them.
+fn labelled(args: &[refshade::catalogue::Arg], row: &[f64]) -> String {
+    use refshade::catalogue::Shape;
+    let width = |s: Shape| match s {
+        Shape::Scalar | Shape::Uint => 1,
+        Shape::Vec2 => 2,
+        Shape::Vec3 => 3,
+    };
+    let reals = args.iter().filter(|a| a.shape != Shape::Uint);
+    let uints = args.iter().filter(|a| a.shape == Shape::Uint);
+    let mut values = row.iter();
+    let mut parts = Vec::new();
+    for a in reals.chain(uints) {
+        let v: Vec<String> = values
+            .by_ref()
+            .take(width(a.shape))
+            .map(|x| {
+                let a = x.abs();
+                if a != 0.0 && !(1e-4..1e6).contains(&a) {
+                    format!("{x:e}")
+                } else {
+                    format!("{x}")
+                }
+            })
+            .collect();
+        if v.len() < width(a.shape) {
+            return format!("{row:?}");
+        }
+        parts.push(match v.as_slice() {
+            [one] => format!("{} = {one}", a.name),
+            many => format!("{} = ({})", a.name, many.join(", ")),
+        });
+    }
+    if values.next().is_some() {
+        return format!("{row:?}");
+    }
+    parts.join(", ")
+}
+
 /// What ran the user's function.
 enum Ran {
     /// A GPU adapter.
@@ -283,6 +323,7 @@ fn print_verdicts(
     elapsed: f64,
 ) {
     use refshade::report::{ErrorReport, Verdict};
+    let args = refshade::catalogue::find(&r.name).map_or(&[][..], |e| e.args);
     match ran {
         Ran::Adapter(a) => println!("adapter: {} ({}, {})", a.name, a.backend, a.driver),
         Ran::Model(m) => println!(
@@ -314,7 +355,7 @@ fn print_verdicts(
             (false, false) => "no*",
         };
         let worst = if !e.worst_input.is_empty() {
-            format!("{:?}", e.worst_input)
+            labelled(args, &e.worst_input)
         } else {
             "-".into()
         };
@@ -331,8 +372,9 @@ fn print_verdicts(
         );
         if e.nonfinite > 0 {
             println!(
-                "{:<10} first non-finite result at {:?}",
-                "", e.nonfinite_input
+                "{:<10} first non-finite result at {}",
+                "",
+                labelled(args, &e.nonfinite_input)
             );
         }
     };
@@ -391,8 +433,9 @@ fn print_verdicts(
         );
         if h.ill_conditioned_nonfinite > 0 {
             println!(
-                "{:<10} first non-finite ill-conditioned result at {:?}",
-                "", h.ill_conditioned_nonfinite_input
+                "{:<10} first non-finite ill-conditioned result at {}",
+                "",
+                labelled(args, &h.ill_conditioned_nonfinite_input)
             );
         }
     }

@@ -665,3 +665,47 @@ fn a_runaway_loop_or_a_binding_is_refused_before_the_gpu_runs_it() {
         assert!(started.elapsed().as_secs() < 10, "{file}");
     }
 }
+
+/// The messages name the user's code in full: every function of the shader when the one
+/// asked for is missing (not the first twelve), and the worst input as `name = value`.
+#[test]
+fn the_function_list_is_complete_and_the_worst_input_is_named() {
+    let dir = std::env::temp_dir().join(format!("refshade-names-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("many.wgsl");
+    let source: String = (0..14)
+        .map(|k| format!("fn helper_{k}(x: f32) -> f32 {{ return x + {k}.0; }}\n"))
+        .collect();
+    std::fs::write(&path, source).unwrap();
+    let out = without_drivers()
+        .args([
+            "check",
+            "--model",
+            "exact",
+            "--against",
+            "d_ggx",
+            "--shader",
+        ])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("helper_0,") && err.contains("helper_13"),
+        "{err}"
+    );
+    let out = without_drivers()
+        .args(["check", "--model", "exact", "--count", "2000", "--shader"])
+        .arg(shader("schlick_pow.wgsl"))
+        .args(["--against", "fresnel_schlick", "--function", "F_Schlick"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let accuracy = text.lines().find(|l| l.starts_with("accuracy")).unwrap();
+    assert!(
+        accuracy.contains("f0 = (") && accuracy.contains("v_dot_h = "),
+        "{accuracy}"
+    );
+}

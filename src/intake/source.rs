@@ -374,7 +374,6 @@ pub(super) fn default_call(
                     .iter()
                     .filter_map(|(_, f)| f.name.clone())
                     .filter(|n| !n.starts_with(HARNESS_PREFIX))
-                    .take(12)
                     .collect(),
             })
         }

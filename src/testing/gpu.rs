@@ -77,7 +77,6 @@ impl WgslBrdf {
                     .functions
                     .iter()
                     .filter_map(|(_, f)| f.name.clone())
-                    .take(12)
                     .collect(),
             }));
         }
